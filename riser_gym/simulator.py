@@ -1,0 +1,394 @@
+"""Batched finite-difference simulator of the 3-D riser-vessel system.
+
+The model (MODEL.md, corrected from the paper's (1)-(9)): with ``e = r' + (p'^2 + q'^2)/2``,
+
+    rho p_tt = d/ds[T p' + EA e p'] - EI p'''' - c p_t + f_p(s, t)
+    rho q_tt = d/ds[T q' + EA e q'] - EI q'''' - c q_t + f_q(s, t)
+    rho r_tt = d/ds[EA e]                     - c r_t + f_r(s, t)
+
+pinned at the seabed (``p = q = r = 0``, ``p'' = q'' = 0`` at ``s = 0``), moment-free at the
+top (``p'' = q'' = 0`` at ``s = l``), where the vessel of mass M obeys
+
+    M p_tt(l) = -[T p' + EA e p' - EI p''']_l - d_a p_t(l) + u + d_p(t)   (q, r alike)
+
+Discretised by a discrete Lagrangian and velocity Verlet (see :mod:`riser_gym.reference`),
+so that without damping and forcing a discrete energy is conserved to rounding-level drift.
+The hot loop is the numba kernel :mod:`riser_gym._kernel`; ``backend="numpy"`` runs the
+readable reference instead.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from riser_gym import _layout as L
+from riser_gym import reference
+from riser_gym.disturbances import (
+    CurrentLoad,
+    VesselDisturbance,
+    resolve_distributed_load,
+    resolve_vessel_disturbance,
+)
+from riser_gym.params import RiserParams
+
+__all__ = ["RiserSimulator", "stable_dt"]
+
+#: Fraction of the stability bound used when ``dt=None``.
+DT_SAFETY = 0.9
+#: ``dt=None`` picks a step that divides this [s], so common control periods are whole multiples.
+DT_QUANTUM = 0.01
+#: Batches at least this large use the multi-threaded kernel.
+PARALLEL_THRESHOLD = 8
+
+
+def stable_dt(params: RiserParams, n_elements: int) -> float:
+    """The velocity-Verlet stability bound ``2 / omega_max`` [s] of the linearised scheme.
+
+    ``omega_max^2`` is bounded (Gershgorin) by ``(4 T / h^2 + 16 EI / h^4) / rho`` for the
+    transverse fields and ``4 EA / (rho h^2)`` for the axial one.
+    """
+    h = params.l / n_elements
+    transverse = (4.0 * params.T / h**2 + 16.0 * params.EI / h**4) / params.rho
+    axial = 4.0 * params.EA / (params.rho * h**2)
+    return 2.0 / math.sqrt(max(transverse, axial))
+
+
+def _per_env(value, num_envs: int, name: str) -> list:
+    if isinstance(value, (list, tuple)):
+        if len(value) != num_envs:
+            raise ValueError(f"{name} given per env must have length num_envs={num_envs}, got {len(value)}")
+        return list(value)
+    return [value] * num_envs
+
+
+class RiserSimulator:
+    """A batch of ``num_envs`` independent riser-vessel systems on one grid.
+
+    Args:
+        params: a :class:`RiserParams`, or one per env (all with the same ``l``).
+        n_elements: number of elements N (nodes ``0..N``, ``h = l / N``), >= 4.
+        dt: internal time step [s]; ``None`` picks ``DT_QUANTUM / k`` for the smallest whole
+            ``k`` that keeps ``dt <= DT_SAFETY * stable_dt``. A ``dt`` above the stability
+            bound of any env is refused.
+        num_envs: batch size, >= 1.
+        vessel_disturbance: ``"paper"``, ``"none"``, a :class:`VesselDisturbance`, or one per env.
+        distributed_load: ``"current"``, ``"none"``, a :class:`CurrentLoad`, or one per env.
+        backend: ``"numba"`` (fast kernel) or ``"numpy"`` (reference implementation).
+
+    Every env keeps its own time, parameters and disturbances. After a step that leaves an
+    env's state non-finite, ``finite[e]`` is false and that env is frozen until reset.
+    """
+
+    def __init__(
+        self,
+        params: RiserParams | Sequence[RiserParams] | None = None,
+        n_elements: int = 100,
+        dt: float | None = None,
+        num_envs: int = 1,
+        vessel_disturbance: str | VesselDisturbance | Sequence = "paper",
+        distributed_load: str | CurrentLoad | Sequence = "current",
+        backend: str = "numba",
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or n_elements < 4:
+            raise ValueError(f"n_elements must be an integer >= 4, got {n_elements!r}")
+        if backend not in ("numba", "numpy"):
+            raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+        self.num_envs = int(num_envs)
+        self.n_elements = int(n_elements)
+        self.backend = backend
+        params_list = _per_env(RiserParams() if params is None else params, self.num_envs, "params")
+        for p in params_list:
+            if not isinstance(p, RiserParams):
+                raise ValueError(f"params must be RiserParams, got {type(p).__name__}")
+        self.l = params_list[0].l
+        self.h = self.l / self.n_elements
+        self.s = np.linspace(0.0, self.l, self.n_elements + 1)
+        bound = min(stable_dt(p, self.n_elements) for p in params_list)
+        if dt is None:
+            dt = DT_QUANTUM / math.ceil(DT_QUANTUM / (DT_SAFETY * bound))
+        else:
+            if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) or dt <= 0:
+                raise ValueError(f"dt must be a positive finite number of seconds, got {dt!r}")
+            if dt > bound:
+                raise ValueError(
+                    f"dt={dt} s is above the stability bound {bound:.6g} s for n_elements="
+                    f"{self.n_elements}; use dt <= {bound:.6g} (or dt=None)"
+                )
+        self.dt = float(dt)
+
+        shape = (self.num_envs, 3, self.n_elements + 1)
+        self._x = np.zeros(shape)
+        self._v = np.zeros(shape)
+        self._force = np.zeros(shape)
+        self._steps = np.zeros(self.num_envs, dtype=np.int64)
+        self._finite = np.ones(self.num_envs, dtype=np.bool_)
+        self._rows = np.zeros((self.num_envs, L.ROW_SIZE))
+        self._profile = np.zeros((self.num_envs, self.n_elements + 1))
+        self._params: list[RiserParams] = [params_list[0]] * self.num_envs
+        self._vessel: list[VesselDisturbance] = [VesselDisturbance.none()] * self.num_envs
+        self._load: list[CurrentLoad] = [CurrentLoad.none()] * self.num_envs
+        vessel = _per_env(vessel_disturbance, self.num_envs, "vessel_disturbance")
+        load = _per_env(distributed_load, self.num_envs, "distributed_load")
+        for e in range(self.num_envs):
+            self._params[e] = params_list[e]
+            self._vessel[e] = resolve_vessel_disturbance(vessel[e])
+            self._load[e] = resolve_distributed_load(load[e])
+            self._pack(e)
+        self.reset()
+
+    # ------------------------------------------------------------------ configuration
+    def _pack(self, e: int) -> None:
+        L.pack_row(self._params[e], self._vessel[e], self._load[e], self._rows[e])
+        self._profile[e] = L.load_profile(self._load[e], self.s, self.l, self.h)
+
+    def _env_indices(self, env_ids) -> np.ndarray:
+        if env_ids is None:
+            return np.arange(self.num_envs)
+        ids = np.asarray(env_ids)
+        if ids.dtype == np.bool_:
+            if ids.shape != (self.num_envs,):
+                raise ValueError(f"env_ids as a mask must have shape ({self.num_envs},), got {ids.shape}")
+            return np.flatnonzero(ids)
+        ids = np.atleast_1d(ids)
+        if ids.dtype.kind not in "iu" or ids.ndim != 1:
+            raise ValueError(f"env_ids must be a boolean mask or 1-D integer indices, got {env_ids!r}")
+        if ids.size and (ids.min() < 0 or ids.max() >= self.num_envs):
+            raise ValueError(f"env_ids must be in [0, {self.num_envs - 1}], got {ids.tolist()}")
+        return ids.astype(np.int64)
+
+    def set_params(self, params: RiserParams | Sequence[RiserParams], env_ids=None) -> None:
+        """Change the plant parameters of some envs (their state and time are kept)."""
+        ids = self._env_indices(env_ids)
+        values = _per_env(params, len(ids), "params")
+        for p in values:
+            if not isinstance(p, RiserParams):
+                raise ValueError(f"params must be RiserParams, got {type(p).__name__}")
+            if p.l != self.l:
+                raise ValueError(f"params.l must equal the simulator's grid length {self.l}, got {p.l}")
+            bound = stable_dt(p, self.n_elements)
+            if self.dt > bound:
+                raise ValueError(f"params make dt={self.dt} s unstable: the stability bound is {bound:.6g} s")
+        for e, p in zip(ids, values, strict=True):
+            self._params[e] = p
+            self._pack(e)
+        self._refresh(ids)
+
+    def set_disturbances(self, vessel_disturbance=None, distributed_load=None, env_ids=None) -> None:
+        """Change the vessel disturbance and/or the distributed load of some envs."""
+        ids = self._env_indices(env_ids)
+        vessel = (
+            None
+            if vessel_disturbance is None
+            else _per_env(vessel_disturbance, len(ids), "vessel_disturbance")
+        )
+        load = None if distributed_load is None else _per_env(distributed_load, len(ids), "distributed_load")
+        for k, e in enumerate(ids):
+            if vessel is not None:
+                self._vessel[e] = resolve_vessel_disturbance(vessel[k])
+            if load is not None:
+                self._load[e] = resolve_distributed_load(load[k])
+            self._pack(e)
+        self._refresh(ids)
+
+    @property
+    def params(self) -> tuple[RiserParams, ...]:
+        return tuple(self._params)
+
+    @property
+    def vessel_disturbances(self) -> tuple[VesselDisturbance, ...]:
+        return tuple(self._vessel)
+
+    @property
+    def distributed_loads(self) -> tuple[CurrentLoad, ...]:
+        return tuple(self._load)
+
+    # ------------------------------------------------------------------ state
+    def paper_initial_displacement(self) -> np.ndarray:
+        """The paper's initial shape ``p = q = r = 10 s / l`` [m], ``(3, N + 1)``."""
+        return np.tile(10.0 * self.s / self.l, (3, 1))
+
+    def _state_array(self, value, n: int, name: str) -> np.ndarray:
+        arr = np.asarray(value, dtype=float)
+        expected = (3, self.n_elements + 1)
+        if arr.shape == expected:
+            arr = np.broadcast_to(arr, (n,) + expected)
+        if arr.shape != (n,) + expected:
+            raise ValueError(
+                f"{name} must have shape {expected} or {(n,) + expected} (rows p, q, r), got {arr.shape}"
+            )
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite")
+        if np.any(arr[:, :, 0] != 0.0):
+            raise ValueError(f"{name}[..., 0] must be 0: the riser is pinned at the seabed (s = 0)")
+        return arr
+
+    def reset(self, displacement=None, velocity=None, env_ids=None) -> None:
+        """Reset time to 0 and set the state of some (default: all) envs.
+
+        Args:
+            displacement: ``(3, N + 1)`` or ``(n, 3, N + 1)`` [m], rows p, q, r; ``None``
+                gives the paper's initial condition ``10 s / l``.
+            velocity: same shapes [m/s]; ``None`` is rest.
+            env_ids: ``None`` (all), a boolean mask of shape ``(num_envs,)``, or indices.
+        """
+        ids = self._env_indices(env_ids)
+        if displacement is None:
+            displacement = self.paper_initial_displacement()
+        x = self._state_array(displacement, len(ids), "displacement")
+        v = self._state_array(
+            np.zeros((3, self.n_elements + 1)) if velocity is None else velocity, len(ids), "velocity"
+        )
+        self._x[ids] = x
+        self._v[ids] = v
+        self._steps[ids] = 0
+        self._finite[ids] = True
+        self._refresh(ids)
+
+    def _refresh(self, ids: np.ndarray) -> None:
+        """Recompute the cached nodal forces of ``ids`` after a change of state or parameters."""
+        if len(ids) == 0:
+            return
+        t = self._steps[ids] * self.dt
+        self._force[ids] = reference.total_forces(
+            self._x[ids], t, self._rows[ids], self._profile[ids], self.h
+        )
+
+    # ------------------------------------------------------------------ stepping
+    def _check_force(self, force) -> np.ndarray:
+        arr = np.asarray(force, dtype=float)
+        if arr.shape == (3,):
+            arr = np.broadcast_to(arr, (self.num_envs, 3))
+        if arr.shape != (self.num_envs, 3):
+            raise ValueError(f"force must have shape (3,) or ({self.num_envs}, 3), got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("force must be finite (got NaN or inf)")
+        return np.ascontiguousarray(arr)
+
+    def steps_for(self, duration: float) -> int:
+        """Number of internal steps in ``duration`` seconds (a whole multiple of ``dt``)."""
+        n = round(duration / self.dt)
+        if (
+            not math.isfinite(duration)
+            or duration < 0
+            or abs(n * self.dt - duration) > 1e-9 * max(1.0, duration)
+        ):
+            raise ValueError(
+                f"duration must be a non-negative whole multiple of dt={self.dt} s, got {duration}"
+            )
+        return int(n)
+
+    def advance(self, force, duration: float) -> None:
+        """Hold ``force`` [N] on the vessel, ``(3,)`` or ``(num_envs, 3)``, for ``duration`` s."""
+        control = self._check_force(force)
+        self._advance_steps(control, self.steps_for(duration))
+
+    def _advance_steps(self, control: np.ndarray, n_steps: int) -> None:
+        if n_steps == 0:
+            return
+        if self.backend == "numpy":
+            ids = np.flatnonzero(self._finite)
+            x, v, f, steps = self._x[ids], self._v[ids], self._force[ids], self._steps[ids]
+            with np.errstate(all="ignore"):
+                reference.advance(
+                    x,
+                    v,
+                    f,
+                    steps,
+                    self._rows[ids],
+                    self._profile[ids],
+                    control[ids],
+                    n_steps,
+                    self.dt,
+                    self.h,
+                )
+            self._x[ids], self._v[ids], self._force[ids], self._steps[ids] = x, v, f, steps
+            self._finite[ids] = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(v).all(axis=(1, 2))
+            return
+        from riser_gym import _kernel
+
+        kernel = _kernel.advance_parallel if self.num_envs >= PARALLEL_THRESHOLD else _kernel.advance_serial
+        kernel(
+            self._x,
+            self._v,
+            self._force,
+            self._steps,
+            self._finite,
+            self._rows,
+            self._profile,
+            control,
+            n_steps,
+            self.dt,
+            self.h,
+            False,
+        )
+
+    # ------------------------------------------------------------------ observables
+    @property
+    def t(self) -> np.ndarray:
+        """Simulated time of each env [s], ``(num_envs,)``."""
+        return self._steps * self.dt
+
+    @property
+    def displacement(self) -> np.ndarray:
+        """``(num_envs, 3, N + 1)``: p, q, r at every node [m] (a read-only view)."""
+        view = self._x.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """``(num_envs, 3, N + 1)``: velocities at every node [m/s] (a read-only view)."""
+        view = self._v.view()
+        view.flags.writeable = False
+        return view
+
+    @property
+    def finite(self) -> np.ndarray:
+        """``(num_envs,)`` bool: false where the state became non-finite (frozen until reset)."""
+        return self._finite.copy()
+
+    @property
+    def top_displacement(self) -> np.ndarray:
+        """``(p, q, r)(l)`` [m], ``(num_envs, 3)``: the vessel's position."""
+        return self._x[:, :, -1].copy()
+
+    @property
+    def top_velocity(self) -> np.ndarray:
+        """``(p_t, q_t, r_t)(l)`` [m/s], ``(num_envs, 3)``."""
+        return self._v[:, :, -1].copy()
+
+    def _top_derivative(self, field: np.ndarray) -> np.ndarray:
+        # second-order one-sided difference at s = l
+        return (3.0 * field[:, :, -1] - 4.0 * field[:, :, -2] + field[:, :, -3]) / (2.0 * self.h)
+
+    @property
+    def top_slope(self) -> np.ndarray:
+        """``(p', q', r')(l)``, ``(num_envs, 3)`` (second-order one-sided differences)."""
+        return self._top_derivative(self._x)
+
+    @property
+    def top_slope_rate(self) -> np.ndarray:
+        """``(p_t', q_t', r_t')(l)`` [1/s], ``(num_envs, 3)``."""
+        return self._top_derivative(self._v)
+
+    def energy(self) -> np.ndarray:
+        """Total mechanical energy E of MODEL.md [J], ``(num_envs,)``."""
+        return reference.energy(self._x, self._v, self._rows, self.h)
+
+    def external_forces(self) -> np.ndarray:
+        """Current loads and vessel disturbance on every node now [N], ``(num_envs, 3, N + 1)``."""
+        return reference.external_forces(self.t, self._rows, self._profile)
+
+    def power(self, force) -> np.ndarray:
+        """``dE/dt`` [W] of MODEL.md now, given the control ``force`` on the vessel: power of
+        the loads and the control minus the damping's dissipation, ``(num_envs,)``."""
+        control = self._check_force(force)
+        _, damping = reference.lumped(self._rows, self.n_elements, self.h)
+        supplied = np.sum(self.external_forces() * self._v, axis=(1, 2))
+        supplied += np.sum(control * self._v[:, :, -1], axis=1)
+        return supplied - np.sum(damping * np.sum(self._v**2, axis=1), axis=1)
