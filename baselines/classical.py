@@ -18,9 +18,9 @@ from riser_gym.measurements import ForceLimits, ObservationScales
 __all__ = ["TUNED_KD", "TUNED_KP", "PDController", "ZeroController"]
 
 #: Position gains ``(kp_p, kp_q, kp_r)`` [N/m] from :mod:`baselines.tune_pd`.
-TUNED_KP = (1.0e6, 1.0e6, 1.0e5)
+TUNED_KP = (1.0e7, 1.0e7, 1.78e6)
 #: Velocity gains ``(kd_p, kd_q, kd_r)`` [N s/m] from :mod:`baselines.tune_pd`.
-TUNED_KD = (4.0e6, 4.0e6, 1.0e6)
+TUNED_KD = (1.78e7, 1.78e7, 5.62e6)
 
 
 def _gains(name: str, value) -> np.ndarray:
