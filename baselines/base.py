@@ -52,23 +52,16 @@ def check_non_negative(owner: str, name: str, value) -> float:
     return float(value)
 
 
-def _env_attribute(env, names: tuple[str, ...]):
-    """First of ``names`` found on a (vector) env, its ``unwrapped`` or its first sub-env."""
-    if hasattr(env, "get_attr"):  # SB3 VecEnv / Gymnasium vector env: ask the first sub-env
-        for name in names:
-            try:
-                values = env.get_attr(name)
-            except AttributeError:
-                continue
-            value = values[0] if isinstance(values, (list, tuple)) else values
-            if value is not None:
-                return value
+def _env_config(env):
+    """The ``TaskConfig`` of a ``RiserVessel3D`` env: wrapped, vector (Gymnasium or SB3) or not."""
     for holder in (env, getattr(env, "unwrapped", None)):
-        for name in names:
-            value = getattr(holder, name, None) if holder is not None else None
-            if value is not None:
-                return value
-    raise ValueError(f"env has none of the attributes {names}")
+        config = getattr(holder, "config", None)
+        if config is not None:
+            return config
+    if hasattr(env, "get_attr"):  # SB3 VecEnv (or Gymnasium's sync/async vector env)
+        configs = env.get_attr("config")
+        return configs[0] if isinstance(configs, (list, tuple)) else configs
+    raise ValueError(f"env {env!r} has no task config (is it a RiserVessel3D env?)")
 
 
 class BoundaryPolicy:
@@ -101,14 +94,15 @@ class BoundaryPolicy:
 
     @classmethod
     def from_env(cls, env, **kwargs):
-        """A policy with the scales, limits and control period read from ``env``.
+        """A policy with the scales, limits and control period of ``env``'s task config.
 
         ``env`` is a ``RiserVessel3D`` env (wrapped or not) or a vector env of them.
         Keyword arguments go to the constructor (and win over what is read from the env).
         """
-        kwargs.setdefault("scales", _env_attribute(env, ("observation_scales", "scales")))
-        kwargs.setdefault("limits", _env_attribute(env, ("force_limits", "limits")))
-        kwargs.setdefault("control_dt", float(_env_attribute(env, ("control_dt", "dt"))))
+        config = _env_config(env)
+        kwargs.setdefault("scales", config.scales)
+        kwargs.setdefault("limits", config.limits)
+        kwargs.setdefault("control_dt", float(config.control_dt))
         return cls(**kwargs)
 
     # ------------------------------------------------------------------ state

@@ -18,9 +18,9 @@ from riser_gym.measurements import ForceLimits, ObservationScales
 __all__ = ["TUNED_KD", "TUNED_KP", "PDController", "ZeroController"]
 
 #: Position gains ``(kp_p, kp_q, kp_r)`` [N/m] from :mod:`baselines.tune_pd`.
-TUNED_KP = (1.0e7, 1.0e7, 1.78e6)
+TUNED_KP = (3.65e6, 3.16e6, 6.49e5)
 #: Velocity gains ``(kd_p, kd_q, kd_r)`` [N s/m] from :mod:`baselines.tune_pd`.
-TUNED_KD = (1.78e7, 1.78e7, 5.62e6)
+TUNED_KD = (7.5e6, 7.5e6, 3.16e6)
 
 
 def _gains(name: str, value) -> np.ndarray:
