@@ -10,11 +10,15 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
+from riser_gym.registration import ENV_IDS, register_envs
 from riser_gym.simulator import RiserSimulator, stable_dt
 
 __version__ = "0.1.0"
 
+register_envs()
+
 __all__ = [
+    "ENV_IDS",
     "CurrentLoad",
     "ForceLimits",
     "ObservationScales",
@@ -26,5 +30,6 @@ __all__ = [
     "force_to_action",
     "measurements_to_observation",
     "observation_to_measurements",
+    "register_envs",
     "stable_dt",
 ]

@@ -1,0 +1,162 @@
+"""The single riser-vessel environment: a Gymnasium front end on a batch of one task."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from riser_gym.envs.task import OBSERVATION_BOUND, RiserTask, TaskConfig
+from riser_gym.measurements import OBSERVATION_SIZE
+
+__all__ = ["RiserVesselEnv", "observation_space", "action_space"]
+
+
+def observation_space() -> spaces.Box:
+    """The 12 scaled top-end measurements (:mod:`riser_gym.measurements`), float32."""
+    return spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (OBSERVATION_SIZE,), np.float32)
+
+
+def action_space() -> spaces.Box:
+    """The three vessel forces, each scaled to ``[-1, 1]`` by its force limit."""
+    return spaces.Box(-1.0, 1.0, (3,), np.float32)
+
+
+class RiserVesselEnv(gym.Env):
+    """Boundary vibration control of a 1000 m riser hanging from a vessel, in 3-D.
+
+    ## Description
+    The riser-vessel system of Zhao, Liu, Zou and Hong, "Robust Adaptive Control of a
+    Riser-Vessel System in Three-Dimensional Space" (corrected model in MODEL.md): a
+    tensioned riser, pinned at the seabed, carries the vessel of mass ``M`` on its top end.
+    The vessel is pushed by slowly varying environmental forces, the riser by a sheared ocean
+    current (drag and vortex-shedding lift). The agent sets the vessel's thruster forces
+    ``(u, v, w)`` every ``control_dt`` seconds to damp the riser's vibration in p, q
+    (horizontal) and r (vertical), seeing only what the paper's sensors measure at the top.
+
+    ## Action Space
+    ``Box(-1, 1, (3,), float32)``: the forces ``u, v, w`` on the vessel divided by
+    ``force_limits`` (default ``(1e7, 1e7, 2e6)`` N, see :class:`riser_gym.ForceLimits`).
+    Actions outside ``[-1, 1]`` are clipped; non-finite actions raise ``ValueError``.
+    The force is held over the control period.
+
+    ## Observation Space
+    ``Box(-100, 100, (12,), float32)``, the top end only (Remark 1 of the paper):
+
+    | index | quantity | scale |
+    |---|---|---|
+    | 0-2 | ``p, q, r`` at ``s = l`` [m] | 10 m |
+    | 3-5 | ``p', q', r'`` at ``s = l`` | 0.01 |
+    | 6-8 | ``p_t, q_t, r_t`` at ``s = l`` [m/s], backward difference | 2 m/s |
+    | 9-11 | ``p_t', q_t', r_t'`` at ``s = l`` [1/s], backward difference | 0.002 1/s |
+
+    Each entry is the physical value divided by its scale (:class:`riser_gym.ObservationScales`);
+    :func:`riser_gym.observation_to_measurements` inverts the map. The rates are backward
+    differences of the sampled (noisy, with ``sensor_noise``) displacement and slope over one
+    control period; in the first observation of an episode they are zero (the riser starts at
+    rest), or the exact values if ``reset(options={"velocity": ...})`` gives an initial velocity.
+    Values are clipped to the bounds. The full field is never observed; it is available as
+    :attr:`displacement_field` for analysis and rendering.
+
+    ## Rewards
+    ``reward = -(displacement_cost + effort_cost + rate_cost)`` per step, with
+    ``displacement_cost = displacement_weight * (1/l) int (p^2 + q^2 + r^2) ds`` (trapezoidal
+    over the nodes, the mean-square displacement of the whole riser, all directions alike),
+    ``effort_cost = effort_weight * |a|^2`` and ``rate_cost = rate_weight * |a - a_prev|^2``
+    (``a`` the clipped action, ``a_prev`` the previous one, zero at reset). Each part is in
+    ``info``. The episode's total cost (minus the return) is the benchmark's score.
+
+    ## Starting State
+    Nominal: the paper's ``p = q = r = 10 s / l`` m at rest, with the paper's parameters,
+    vessel disturbance and the ``current`` load. With ``domain_randomization=True`` every
+    reset draws the plant from :class:`riser_gym.envs.DomainRandomization` (parameters,
+    disturbances, current, initial shape) with the env's ``np_random``.
+
+    ## Episode End
+    ``terminated`` when the state becomes non-finite or any node is further than
+    ``displacement_limit`` (50 m) from rest in any direction; ``info["termination_reason"]``
+    is then ``"non_finite_state"`` or ``"displacement_limit"`` (else ``""``). After a
+    non-finite state the displacement cost is that of the limit, ``displacement_weight *
+    displacement_limit^2``. ``truncated`` at the time limit (1000 steps = 100 s by
+    registration; Gymnasium's ``TimeLimit``).
+
+    ## Arguments
+    ``gym.make("RiserVessel3D-v0", control_dt=0.1, n_elements=100, domain_randomization=False,
+    sensor_noise=0.0, vessel_disturbance="paper", distributed_load="current",
+    displacement_weight=0.01, effort_weight=0.01, rate_weight=1.0, displacement_limit=50.0,
+    force_limits=(1e7, 1e7, 2e6), render_mode=None)``; see :class:`TaskConfig`.
+    ``RiserVessel3DRandom-v0`` is the same with ``domain_randomization=True`` and
+    ``sensor_noise=1e-3``.
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, render_mode: str | None = None, **task_kwargs: Any) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}"
+            )
+        if "max_episode_steps" in task_kwargs:
+            raise ValueError("max_episode_steps belongs to gym.make (TimeLimit), not to RiserVesselEnv")
+        self.render_mode = render_mode
+        self.config = TaskConfig(**task_kwargs)
+        self.task = RiserTask(1, self.config)
+        self.observation_space = observation_space()
+        self.action_space = action_space()
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_dt}
+        self._renderer = None
+        self._last_force = np.zeros(3)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        obs, info = self.task.reset([0], [self.np_random], options)
+        self._last_force = np.zeros(3)
+        return obs[0], _scalar_info(info)
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.task.step(action, (self.np_random,))
+        self._last_force = info["force"][0]
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), _scalar_info(info)
+
+    @property
+    def displacement_field(self) -> np.ndarray:
+        """``(3, N + 1)`` p, q, r at every node [m] (the state the agent does not see)."""
+        return self.task.sim.displacement[0]
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            return None
+        if self._renderer is None:
+            from riser_gym.envs.render import RiserRenderer
+
+            self._renderer = RiserRenderer(self.task.sim.s, self.config.displacement_limit)
+        return self._renderer.draw(self.displacement_field, float(self.task.sim.t[0]), self._last_force)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # a matplotlib figure is rebuilt on the next render()
+        return state
+
+
+def _scalar_info(info: dict) -> dict:
+    """Row 0 of the task's batched info, as plain Python values (``force`` a ``(3,)`` array)."""
+    return {
+        "displacement_cost": float(info["displacement_cost"][0]),
+        "effort_cost": float(info["effort_cost"][0]),
+        "rate_cost": float(info["rate_cost"][0]),
+        "mean_square_displacement": float(info["mean_square_displacement"][0]),
+        "time": float(info["time"][0]),
+        "force": info["force"][0].copy(),
+        "termination_reason": str(info["termination_reason"][0]),
+    }

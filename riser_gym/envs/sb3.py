@@ -1,0 +1,154 @@
+"""Stable-Baselines3 ``VecEnv`` adapter on the batched riser-vessel task.
+
+SB3 trains on a ``VecEnv``; wrapping single envs in ``DummyVecEnv`` steps them one by one in
+Python. :class:`RiserVesselSB3VecEnv` steps the whole batch in one simulator call instead,
+with SB3's semantics: an env that ends is reset in the same step, its last observation is in
+``infos[i]["terminal_observation"]``, and ``infos[i]["TimeLimit.truncated"]`` says whether
+the end was the time limit alone. It matches ``DummyVecEnv`` of ``gym.make(id)`` step for
+step (same seeds, same kwargs). Wrap it in ``VecMonitor`` for episode statistics.
+
+Importing this module imports stable-baselines3 (and torch); ``import riser_gym`` does not.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
+
+from riser_gym.envs.riser_env import action_space, observation_space
+from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
+from riser_gym.envs.vector import seeded_generators
+
+__all__ = ["RiserVesselSB3VecEnv", "make_sb3_vec_env"]
+
+
+class RiserVesselSB3VecEnv(VecEnv):
+    """``num_envs`` riser-vessel tasks as an SB3 ``VecEnv`` (one batched step per call).
+
+    Args:
+        num_envs: batch size.
+        max_episode_steps: time limit in steps (the registered 1000 by default).
+        render_mode: ``None`` or ``"rgb_array"``.
+        **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
+    """
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        max_episode_steps: int | None = 1000,
+        render_mode: str | None = None,
+        **task_kwargs: Any,
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.config = TaskConfig(**task_kwargs, max_episode_steps=max_episode_steps)
+        self.task = RiserTask(int(num_envs), self.config)
+        self._generators = seeded_generators(int(num_envs), None)
+        self._actions: np.ndarray | None = None
+        self._renderer = None
+        super().__init__(int(num_envs), observation_space(), action_space())
+
+    # ------------------------------------------------------------------ VecEnv API
+    def reset(self):
+        fresh = seeded_generators(self.num_envs, self._seeds)
+        for e, seed in enumerate(self._seeds):
+            if seed is not None:
+                self._generators[e] = fresh[e]
+        options = self._options[0] if self._options and self._options[0] else None
+        if any(o != self._options[0] for o in self._options):
+            raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
+        obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
+        self.reset_infos = _info_list(info, range(self.num_envs))
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        obs, reward, terminated, truncated, info = self.task.step(self._actions, self._generators)
+        dones = terminated | truncated
+        infos = _info_list(info, range(self.num_envs))
+        time_limit = truncated & ~terminated
+        for e in range(self.num_envs):
+            infos[e]["TimeLimit.truncated"] = bool(time_limit[e])
+        if dones.any():
+            ids = np.flatnonzero(dones)
+            reset_obs, reset_info = self.task.reset(ids, self._generators)
+            for row, e in enumerate(ids):
+                infos[e]["terminal_observation"] = obs[e].copy()
+                self.reset_infos[e] = _info_list(reset_info, [row])[0]
+            obs[ids] = reset_obs
+        return obs, reward.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def get_images(self):
+        if self.render_mode != "rgb_array":
+            return [None] * self.num_envs
+        if self._renderer is None:
+            from riser_gym.envs.render import RiserRenderer
+
+            self._renderer = RiserRenderer(self.task.sim.s, self.config.displacement_limit)
+        field, times = self.task.sim.displacement, self.task.sim.t
+        return [self._renderer.draw(field[e], float(times[e])) for e in range(self.num_envs)]
+
+    # The batch has no sub-env objects: attributes are the batch's own, one per index.
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        return [getattr(self, attr_name) for _ in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        if len(list(self._get_indices(indices))) != self.num_envs:
+            raise ValueError("RiserVesselSB3VecEnv sets attributes on the whole batch only")
+        setattr(self, attr_name, value)
+
+    def env_method(self, method_name: str, *method_args, indices: VecEnvIndices = None, **method_kwargs):
+        raise NotImplementedError(
+            "RiserVesselSB3VecEnv has no per-env objects to call methods on; use its task attribute"
+        )
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state["_renderer"] = None
+        return state
+
+
+def _info_list(info: dict, rows) -> list[dict]:
+    """Per-env info dicts (plain Python values) from the task's batched info."""
+    out = []
+    for row in rows:
+        entry = {}
+        for key in INFO_KEYS:
+            value = info[key][row]
+            entry[key] = (
+                value.copy()
+                if isinstance(value, np.ndarray)
+                else value.item()
+                if hasattr(value, "item")
+                else value
+            )
+        out.append(entry)
+    return out
+
+
+def make_sb3_vec_env(
+    env_id: str = "RiserVessel3D-v0", num_envs: int = 1, **kwargs: Any
+) -> RiserVesselSB3VecEnv:
+    """The SB3 adapter for a registered id, with its registered kwargs and time limit."""
+    spec = gym.spec(env_id.split(":")[-1])
+    options = {**spec.kwargs, **kwargs}
+    options.setdefault("max_episode_steps", spec.max_episode_steps)
+    return RiserVesselSB3VecEnv(num_envs=num_envs, **options)

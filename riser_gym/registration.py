@@ -1,0 +1,36 @@
+"""Registration of the riser-vessel environments with Gymnasium.
+
+Called on ``import riser_gym``; ``gym.make("riser_gym:RiserVessel3D-v0")`` imports the
+package first and so also works in a fresh process. Every kwarg is JSON-safe (names and
+numbers), so specs survive pickling and subprocesses.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+__all__ = ["ENV_IDS", "register_envs"]
+
+#: Default episode: 100 s at the default control period of 0.1 s.
+MAX_EPISODE_STEPS = 1000
+#: Default sensor noise of the random task, in observation units (1 cm, 1e-5 rad).
+RANDOM_TASK_SENSOR_NOISE = 1e-3
+
+ENV_IDS = {
+    "RiserVessel3D-v0": {},
+    "RiserVessel3DRandom-v0": {"domain_randomization": True, "sensor_noise": RANDOM_TASK_SENSOR_NOISE},
+}
+
+
+def register_envs() -> None:
+    """Register every id of :data:`ENV_IDS` (idempotent)."""
+    for env_id, kwargs in ENV_IDS.items():
+        if env_id in gym.registry:
+            continue
+        gym.register(
+            id=env_id,
+            entry_point="riser_gym.envs.riser_env:RiserVesselEnv",
+            vector_entry_point="riser_gym.envs.vector:RiserVesselVectorEnv",
+            max_episode_steps=MAX_EPISODE_STEPS,
+            kwargs=dict(kwargs),
+        )
