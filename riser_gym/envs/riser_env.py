@@ -65,8 +65,12 @@ class RiserVesselEnv(gym.Env):
     ``displacement_cost = displacement_weight * (1/l) int (p^2 + q^2 + r^2) ds`` (trapezoidal
     over the nodes, the mean-square displacement of the whole riser, all directions alike),
     ``effort_cost = effort_weight * |a|^2`` and ``rate_cost = rate_weight * |a - a_prev|^2``
-    (``a`` the clipped action, ``a_prev`` the previous one, zero at reset). Each part is in
-    ``info``. The episode's total cost (minus the return) is the benchmark's score.
+    (``a`` the clipped action, ``a_prev`` the previous step's; the first step of an episode
+    has no previous command and no rate cost). Each part is in ``info``. The episode's total
+    cost (minus the return) is the benchmark's score. Defaults ``(0.01 1/m^2, 0.1, 100)``:
+    one step at the paper's initial shape (100 m^2) costs 1, as does a change of the command
+    by 1 MN on one horizontal axis between steps (``0.1 * 1e7 N``; the sgn law's chattering
+    is +-1.4e5 N), while holding full force on all three axes costs 0.3 per step.
 
     ## Starting State
     Nominal: the paper's ``p = q = r = 10 s / l`` m at rest, with the paper's parameters,
@@ -85,7 +89,7 @@ class RiserVesselEnv(gym.Env):
     ## Arguments
     ``gym.make("RiserVessel3D-v0", control_dt=0.1, n_elements=100, domain_randomization=False,
     sensor_noise=0.0, vessel_disturbance="paper", distributed_load="current",
-    displacement_weight=0.01, effort_weight=0.01, rate_weight=1.0, displacement_limit=50.0,
+    displacement_weight=0.01, effort_weight=0.1, rate_weight=100.0, displacement_limit=50.0,
     force_limits=(1e7, 1e7, 2e6), render_mode=None)``; see :class:`TaskConfig`.
     ``RiserVessel3DRandom-v0`` is the same with ``domain_randomization=True`` and
     ``sensor_noise=1e-3``.
@@ -119,6 +123,8 @@ class RiserVesselEnv(gym.Env):
         return obs[0], _scalar_info(info)
 
     def step(self, action):
+        if np.shape(action) != (3,):
+            raise ValueError(f"action must have shape (3,), got {np.shape(action)}")
         obs, reward, terminated, truncated, info = self.task.step(action, (self.np_random,))
         self._last_force = info["force"][0]
         return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), _scalar_info(info)

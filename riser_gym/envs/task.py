@@ -13,7 +13,8 @@ Per control period ``control_dt`` the force ``F = a * limits`` (action ``a`` cli
 
     cost = w_x * (1/l) int_0^l (p^2 + q^2 + r^2) ds  +  w_u * |a|^2  +  w_du * |a - a_prev|^2
 
-at the end of the period (trapezoidal rule over the nodes); ``reward = -cost``.
+at the end of the period (trapezoidal rule over the nodes; the first step of an episode has
+no previous command and no rate term); ``reward = -cost``.
 """
 
 from __future__ import annotations
@@ -76,7 +77,9 @@ class TaskConfig:
         distributed_load: ``"current"`` or ``"none"``; the centre of the random draw.
         displacement_weight: ``w_x`` [1/m^2] on the mean-square displacement.
         effort_weight: ``w_u`` on ``|action|^2``.
-        rate_weight: ``w_du`` on ``|action - previous action|^2``.
+        rate_weight: ``w_du`` on ``|action - previous action|^2`` (none on an episode's first
+            step, which has no previous command). The defaults make the paper's adaptive law
+            beat zero control and charge the sgn law's chattering (README, "Environments").
         displacement_limit: an episode terminates when any node is further than this [m] from
             rest in any direction.
         force_limits: ``(u, v, w)`` [N], the force of a unit action per axis.
@@ -91,8 +94,8 @@ class TaskConfig:
     vessel_disturbance: str = "paper"
     distributed_load: str = "current"
     displacement_weight: float = 0.01
-    effort_weight: float = 0.01
-    rate_weight: float = 1.0
+    effort_weight: float = 0.1
+    rate_weight: float = 100.0
     displacement_limit: float = 50.0
     force_limits: tuple[float, float, float] = (ForceLimits.u, ForceLimits.v, ForceLimits.w)
     max_episode_steps: int | None = None
@@ -178,6 +181,7 @@ class RiserTask:
         self._limit_cost = config.displacement_weight * config.displacement_limit**2
         self._sample = np.zeros((num_envs, 6))
         self._previous_action = np.zeros((num_envs, 3))
+        self._has_previous_action = np.zeros(num_envs, dtype=bool)
         self.elapsed_steps = np.zeros(num_envs, dtype=np.int64)
 
     # ------------------------------------------------------------------ sensors
@@ -200,6 +204,11 @@ class RiserTask:
             obs = np.nan_to_num(obs, nan=0.0, posinf=OBSERVATION_BOUND, neginf=-OBSERVATION_BOUND)
         obs.clip(-OBSERVATION_BOUND, OBSERVATION_BOUND, out=obs)
         return obs.astype(np.float32)
+
+    def _node_mean(self, values: np.ndarray) -> np.ndarray:
+        """``(1/l) int ds`` of ``(k, N + 1)`` nodal values, row by row (no BLAS, so that a row's
+        result does not depend on the batch size: the vector env equals single envs exactly)."""
+        return (values * self._mean_weights).sum(axis=1)
 
     # ------------------------------------------------------------------ episode
     def reset(self, ids, rngs: Sequence[np.random.Generator], options: dict | None = None):
@@ -238,6 +247,7 @@ class RiserTask:
         sample = self._measure(x, ids, rngs)
         self._sample[ids] = sample
         self._previous_action[ids] = 0.0
+        self._has_previous_action[ids] = False
         self.elapsed_steps[ids] = 0
         if options.get("velocity") is None:
             rates = np.zeros((len(ids), 6))
@@ -248,7 +258,7 @@ class RiserTask:
             "displacement_cost": np.zeros(k),
             "effort_cost": np.zeros(k),
             "rate_cost": np.zeros(k),
-            "mean_square_displacement": (x * x).sum(axis=1) @ self._mean_weights,
+            "mean_square_displacement": self._node_mean((x * x).sum(axis=1)),
             "time": np.zeros(k),
             "force": np.zeros((k, 3)),
             "termination_reason": np.full(k, NOT_TERMINATED, dtype=object),
@@ -297,12 +307,15 @@ class RiserTask:
         observation = self._observe(sample, rates, all_finite)
 
         squared = x * x
-        mean_square = squared.sum(axis=1) @ self._mean_weights
+        mean_square = self._node_mean(squared.sum(axis=1))
         beyond = squared.max(axis=(1, 2)) > config.displacement_limit**2
         displacement_cost = config.displacement_weight * mean_square
-        effort_cost = config.effort_weight * np.einsum("ei,ei->e", action, action)
+        effort_cost = config.effort_weight * (action * action).sum(axis=1)
         change = action - self._previous_action[ids]
-        rate_cost = config.rate_weight * np.einsum("ei,ei->e", change, change)
+        if not self._has_previous_action.all():  # the first command of an episode has no rate
+            change[~self._has_previous_action[ids]] = 0.0
+            self._has_previous_action[ids] = True
+        rate_cost = config.rate_weight * (change * change).sum(axis=1)
         self._previous_action[ids] = action
 
         terminated = beyond

@@ -1,0 +1,407 @@
+"""Tests of the Gymnasium environments: checkers, determinism, batching, reward, bad input."""
+
+from __future__ import annotations
+
+import json
+import pickle
+import subprocess
+import sys
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
+
+import riser_gym
+from riser_gym.envs import DomainRandomization, RiserVesselEnv, RiserVesselVectorEnv
+from riser_gym.envs.task import INFO_KEYS, OBSERVATION_BOUND
+from riser_gym.measurements import (
+    ForceLimits,
+    ObservationScales,
+    action_to_force,
+    measurements_to_observation,
+    observation_to_measurements,
+)
+from riser_gym.params import RiserParams
+
+ENV_IDS = sorted(riser_gym.ENV_IDS)
+PARTS = ("displacement_cost", "effort_cost", "rate_cost")
+
+
+def _actions(seed: int, n: int, shape=(3,)) -> np.ndarray:
+    """Seeded actions, partly outside [-1, 1] so that the clipping is exercised."""
+    return np.random.default_rng(seed).uniform(-1.3, 1.3, (n, *shape)).astype(np.float32)
+
+
+# ---------------------------------------------------------------------- registration
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_every_id_makes_single_and_vector_envs(env_id):
+    for name in (env_id, f"riser_gym:{env_id}"):
+        env = gym.make(name)
+        assert isinstance(env.unwrapped, RiserVesselEnv)
+        assert env.spec.max_episode_steps == 1000
+        json.dumps(env.spec.kwargs)  # JSON-safe: names and numbers only
+        env.close()
+    vec = gym.make_vec(env_id, num_envs=3)
+    assert isinstance(vec, RiserVesselVectorEnv)
+    assert vec.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert vec.config.max_episode_steps == 1000
+    assert vec.observation_space.shape == (3, 12) and vec.action_space.shape == (3, 3)
+    vec.close()
+
+
+def test_registration_in_a_fresh_process_and_lazy_imports():
+    code = (
+        "import sys, gymnasium as gym\n"
+        "env = gym.make('riser_gym:RiserVessel3DRandom-v0')\n"
+        "env.reset(seed=0); env.step(env.action_space.sample())\n"
+        "heavy = [m for m in ('matplotlib', 'stable_baselines3', 'torch') if m in sys.modules]\n"
+        "assert not heavy, heavy\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+# ---------------------------------------------------------------------- checkers
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_check_env(env_id):
+    env = gym.make(env_id, render_mode="rgb_array")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)  # the raw env, as the checker asks; no warning is left
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_sb3_check_env(env_id):
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_check_env(env.unwrapped, warn=True)
+    env.close()
+
+
+# ---------------------------------------------------------------------- determinism
+def _rollout(env, seed: int, actions: np.ndarray):
+    obs, info = env.reset(seed=seed)
+    out = [obs]
+    for action in actions:
+        obs, reward, terminated, truncated, info = env.step(action)
+        out.append(np.concatenate([obs, [reward, terminated, truncated]]))
+    return np.array(out[1:]), out[0]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_same_seed_same_rollout(env_id):
+    actions = _actions(0, 20)
+    a, first_a = _rollout(gym.make(env_id), 3, actions)
+    b, first_b = _rollout(gym.make(env_id), 3, actions)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(first_a, first_b)
+    c, first_c = _rollout(gym.make(env_id), 4, actions)
+    if env_id == "RiserVessel3DRandom-v0":
+        assert not np.array_equal(first_a, first_c)  # another seed, another plant
+    else:
+        np.testing.assert_array_equal(a, c)  # the nominal task has no randomness
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_pickle_round_trip(env_id):
+    env = gym.make(env_id, render_mode="rgb_array")
+    env.reset(seed=1)
+    for action in _actions(1, 5):
+        env.step(action)
+    env.render()  # the renderer is dropped from the pickle and rebuilt
+    clone = pickle.loads(pickle.dumps(env))
+    for action in _actions(2, 5):
+        step_a, step_b = env.step(action), clone.step(action)
+        np.testing.assert_array_equal(step_a[0], step_b[0])
+        assert step_a[1:4] == step_b[1:4]
+    assert clone.render().shape == env.render().shape
+
+
+# ---------------------------------------------------------------------- batching
+def _assert_info_equal(info_a: dict, info_b: dict, keys=INFO_KEYS):
+    for key in keys:
+        a, b = np.asarray(info_a[key]), np.asarray(info_b[key])
+        if a.dtype == object or b.dtype == object:
+            assert list(a) == list(b), key
+        else:
+            np.testing.assert_array_equal(a, b, err_msg=key)
+
+
+@pytest.mark.parametrize(("env_id", "num_envs"), [(i, 3) for i in ENV_IDS] + [("RiserVessel3DRandom-v0", 9)])
+def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs):
+    # a low displacement limit makes some random episodes (of top offsets up to 10 m) terminate,
+    # the time limit truncates the rest; 9 envs run the simulator's multi-threaded kernel
+    random_task = env_id == "RiserVessel3DRandom-v0"
+    kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if random_task else 50.0)
+    native = gym.make_vec(env_id, num_envs=num_envs, **kwargs)
+    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", **kwargs)
+    assert isinstance(native, RiserVesselVectorEnv) and isinstance(sync, gym.vector.SyncVectorEnv)
+    obs_n, info_n = native.reset(seed=11)
+    obs_s, info_s = sync.reset(seed=11)
+    np.testing.assert_array_equal(obs_n, obs_s)
+    _assert_info_equal(info_n, info_s)
+    ends = np.zeros(2, dtype=int)
+    for actions in _actions(5, 14, (num_envs, 3)):
+        out_n, out_s = native.step(actions), sync.step(actions)
+        for a, b in zip(out_n[:4], out_s[:4], strict=True):
+            np.testing.assert_array_equal(a, b)
+        _assert_info_equal(out_n[4], out_s[4], list(INFO_KEYS) + ["_" + k for k in INFO_KEYS])
+        ends += [out_n[2].sum(), out_n[3].sum()]
+    assert ends[1] > 0  # truncations happened (and were autoreset)
+    if random_task:
+        assert ends[0] > 0  # and terminations too
+
+
+def test_vector_env_partial_reset():
+    env = RiserVesselVectorEnv(num_envs=3, domain_randomization=True)
+    obs, _ = env.reset(seed=0)
+    for actions in _actions(0, 3, (3, 3)):
+        moved, *_ = env.step(actions)
+    mask = np.array([False, True, False])
+    again, info = env.reset(seed=0, options={"reset_mask": mask})
+    np.testing.assert_array_equal(again[1], obs[1])  # env 1 restarted with seed 0 + 1
+    np.testing.assert_array_equal(info["_time"], mask)
+    assert env.task.elapsed_steps.tolist() == [3, 0, 3]
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_sb3_adapter_matches_dummy_vec_env(env_id):
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if env_id == "RiserVessel3DRandom-v0" else 50.0)
+    adapter = make_sb3_vec_env(env_id, num_envs=3, **kwargs)
+    dummy = DummyVecEnv([lambda: gym.make(env_id, **kwargs) for _ in range(3)])
+    adapter.seed(21)
+    dummy.seed(21)
+    np.testing.assert_array_equal(adapter.reset(), dummy.reset())
+    dones = 0
+    for actions in _actions(6, 14, (3, 3)):
+        obs_a, rew_a, done_a, infos_a = adapter.step(actions)
+        obs_d, rew_d, done_d, infos_d = dummy.step(actions)
+        np.testing.assert_array_equal(obs_a, obs_d)
+        np.testing.assert_array_equal(rew_a, rew_d)
+        np.testing.assert_array_equal(done_a, done_d)
+        for info_a, info_d in zip(infos_a, infos_d, strict=True):
+            assert info_a.keys() == info_d.keys()
+            assert info_a["TimeLimit.truncated"] == info_d["TimeLimit.truncated"]
+            if "terminal_observation" in info_d:
+                np.testing.assert_array_equal(info_a["terminal_observation"], info_d["terminal_observation"])
+            _assert_info_equal(info_a, info_d)
+        dones += done_a.sum()
+    assert dones > 0
+
+
+# ---------------------------------------------------------------------- task semantics
+def test_reward_parts_sum_and_match_their_definitions():
+    env = RiserVesselEnv(domain_randomization=True, sensor_noise=1e-3)
+    cfg = env.config
+    env.reset(seed=2)
+    previous = None
+    for action in _actions(3, 10):
+        _, reward, _, _, info = env.step(action)
+        assert isinstance(reward, float)
+        assert reward == pytest.approx(-sum(info[p] for p in PARTS), rel=1e-12)
+        clipped = np.clip(action.astype(float), -1, 1)
+        x = env.displacement_field
+        mean_square = np.trapezoid(np.sum(x**2, axis=0), env.task.sim.s) / env.task.sim.l
+        assert info["mean_square_displacement"] == pytest.approx(mean_square, rel=1e-12)
+        assert info["displacement_cost"] == pytest.approx(cfg.displacement_weight * mean_square, rel=1e-12)
+        assert info["effort_cost"] == pytest.approx(cfg.effort_weight * np.sum(clipped**2), rel=1e-12)
+        expected_rate = 0.0 if previous is None else cfg.rate_weight * np.sum((clipped - previous) ** 2)
+        assert info["rate_cost"] == pytest.approx(expected_rate, rel=1e-12, abs=1e-300)
+        np.testing.assert_allclose(info["force"], action_to_force(action, cfg.limits))
+        previous = clipped
+    assert info["rate_cost"] > 0 and info["effort_cost"] > 0
+
+
+def test_observation_is_the_boundary_measurements_with_backward_difference_rates():
+    env = RiserVesselEnv()
+    sim = env.task.sim
+    scales = ObservationScales()
+    obs, _ = env.reset(seed=0)
+    np.testing.assert_array_equal(obs[6:], 0.0)  # at rest: zero rates
+    before = {"displacement": sim.top_displacement[0], "slope": sim.top_slope[0]}
+    obs, *_ = env.step(np.array([0.5, -0.5, 0.2], dtype=np.float32))
+    now = {"displacement": sim.top_displacement[0], "slope": sim.top_slope[0]}
+    measured = {
+        **now,
+        "velocity": (now["displacement"] - before["displacement"]) / 0.1,
+        "slope_rate": (now["slope"] - before["slope"]) / 0.1,
+    }
+    np.testing.assert_allclose(obs, measurements_to_observation(measured, scales), rtol=1e-6)
+    back = observation_to_measurements(obs, scales)
+    for name, value in measured.items():
+        np.testing.assert_allclose(back[name], value, rtol=1e-6, atol=1e-12)
+    # not the simulator's exact velocity: a backward difference over 0.1 s differs from it
+    assert not np.allclose(back["velocity"], sim.top_velocity[0], rtol=1e-3)
+
+
+def test_initial_velocity_gives_exact_initial_rates():
+    env = RiserVesselEnv()
+    s = env.task.sim.s
+    velocity = np.tile(0.5 * s / s[-1], (3, 1))
+    obs, _ = env.reset(options={"velocity": velocity})
+    np.testing.assert_allclose(obs[6:9] * 2.0, 0.5, rtol=1e-6)
+    np.testing.assert_allclose(obs[9:] * 0.002, env.task.sim.top_slope_rate[0], rtol=1e-5)
+
+
+def test_sensor_noise_is_seeded_and_off_in_the_nominal_task():
+    nominal = RiserVesselEnv()
+    clean = RiserVesselEnv(sensor_noise=0.0)
+    noisy = RiserVesselEnv(sensor_noise=1e-3)
+    obs_clean, _ = clean.reset(seed=0)
+    np.testing.assert_array_equal(nominal.reset(seed=5)[0], obs_clean)
+    obs_noisy, _ = noisy.reset(seed=0)
+    error = (obs_noisy - obs_clean)[:6]
+    assert 0 < np.abs(error).max() < 6e-3  # about 1e-3 observation units
+    np.testing.assert_array_equal(RiserVesselEnv(sensor_noise=1e-3).reset(seed=0)[0], obs_noisy)
+
+
+def test_domain_randomization_draws_inside_the_ranges():
+    ranges = DomainRandomization()
+    nominal = RiserParams()
+    for name in ("mass_scale", "tension_scale", "axial_stiffness_scale", "bending_stiffness_scale"):
+        low, high = getattr(ranges, name)
+        assert low < 1.0 < high  # the nominal plant is inside
+    env = RiserVesselEnv(domain_randomization=True)
+    masses = []
+    for seed in range(6):
+        env.reset(seed=seed)
+        params = env.task.sim.params[0]
+        masses.append(params.M)
+        assert 0.8 * nominal.M <= params.M <= 1.2 * nominal.M
+        assert 0.8 * nominal.T <= params.T <= 1.2 * nominal.T
+        assert 0.5 * nominal.c <= params.c <= 2.0 * nominal.c
+        load = env.task.sim.distributed_loads[0]
+        assert 0.0 <= load.surface_speed <= 1.5 and -np.pi <= load.heading < np.pi
+        x = env.displacement_field
+        assert np.all(x[:, 0] == 0) and np.abs(x[:, -1]).max() <= 10.0 + 1e-9
+    assert len(set(masses)) == 6
+
+
+def test_time_limit_truncates_and_nothing_terminates_on_the_nominal_task():
+    env = gym.make("RiserVessel3D-v0")
+    env.reset(seed=0)
+    action = np.zeros(3, dtype=np.float32)
+    for step in range(1, 1001):
+        _, _, terminated, truncated, info = env.step(action)
+        assert terminated is False and info["termination_reason"] == ""
+        assert truncated is (step == 1000)
+    assert info["time"] == pytest.approx(100.0)
+
+
+def test_displacement_limit_terminates_with_a_reason():
+    env = RiserVesselEnv(displacement_limit=9.99)
+    env.reset(seed=0)
+    _, _, terminated, truncated, info = env.step(np.zeros(3, dtype=np.float32))
+    assert terminated is True and truncated is False
+    assert info["termination_reason"] == "displacement_limit"
+
+
+def test_non_finite_state_terminates_with_a_finite_observation():
+    env = RiserVesselEnv()
+    env.reset(seed=0)
+    env.task.sim._x[0, 0, 50] = np.inf  # as if the integration had blown up
+    obs, reward, terminated, _, info = env.step(np.zeros(3, dtype=np.float32))
+    assert terminated is True and info["termination_reason"] == "non_finite_state"
+    assert env.observation_space.contains(obs) and np.isfinite(reward)
+    assert info["displacement_cost"] == pytest.approx(env.config.displacement_weight * 50.0**2)
+
+
+def test_render_draws_the_riser():
+    env = RiserVesselEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    first = env.render()
+    for _ in range(20):
+        env.step(np.array([1.0, -1.0, 0.0], dtype=np.float32))
+    later = env.render()
+    assert first.shape == later.shape and first.shape[2] == 3 and first.dtype == np.uint8
+    assert not np.array_equal(first, later)
+    env.close()
+
+
+# ---------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"control_dt": -0.1}, "control_dt"),
+        ({"control_dt": 0.015}, "control_dt"),
+        ({"n_elements": 2}, "n_elements"),
+        ({"n_elements": 50.5}, "n_elements"),
+        ({"sensor_noise": -1e-3}, "sensor_noise"),
+        ({"sensor_noise": float("nan")}, "sensor_noise"),
+        ({"vessel_disturbance": "storm"}, "vessel_disturbance"),
+        ({"distributed_load": 3}, "distributed_load"),
+        ({"displacement_weight": -1.0}, "displacement_weight"),
+        ({"rate_weight": "high"}, "rate_weight"),
+        ({"displacement_limit": 0.0}, "displacement_limit"),
+        ({"force_limits": (1e7, 1e7)}, "force_limits"),
+        ({"force_limits": (1e7, -1.0, 2e6)}, "force_limits"),
+        ({"domain_randomization": "yes"}, "domain_randomization"),
+        ({"render_mode": "human"}, "render_mode"),
+    ],
+)
+def test_bad_kwargs_raise_naming_the_parameter(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        RiserVesselEnv(**kwargs)
+
+
+def test_bad_vector_kwargs_raise():
+    with pytest.raises(ValueError, match="num_envs"):
+        RiserVesselVectorEnv(num_envs=0)
+    with pytest.raises(ValueError, match="max_episode_steps"):
+        RiserVesselVectorEnv(num_envs=2, max_episode_steps=0)
+    with pytest.raises(TypeError, match="not_a_kwarg"):
+        RiserVesselEnv(not_a_kwarg=1)
+
+
+@pytest.mark.parametrize(
+    "action",
+    [
+        np.array([np.nan, 0.0, 0.0], dtype=np.float32),
+        np.array([0.0, np.inf, 0.0]),
+        np.zeros(2, dtype=np.float32),
+        np.zeros((1, 3), dtype=np.float32),
+    ],
+)
+def test_bad_actions_raise(action):
+    env = RiserVesselEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):
+        env.step(action)
+
+
+def test_bad_vector_actions_and_options_raise():
+    env = RiserVesselVectorEnv(num_envs=2)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.zeros((2, 2), dtype=np.float32))
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.array([[0, 0, 0], [0, np.nan, 0]], dtype=np.float32))
+    with pytest.raises(ValueError, match="reset options"):
+        env.reset(options={"params": {}})
+    with pytest.raises(ValueError, match="displacement"):
+        env.reset(options={"displacement": -np.ones((3, 101))})  # not pinned at the seabed
+
+
+def test_out_of_range_actions_are_clipped():
+    env = RiserVesselEnv()
+    env.reset(seed=0)
+    *_, info = env.step(np.array([3.0, -2.0, 0.5], dtype=np.float32))
+    np.testing.assert_array_equal(info["force"], [1e7, -1e7, 0.5 * 2e6])
+    assert env.config.limits == ForceLimits()
+
+
+def test_observation_bounds_are_finite():
+    env = RiserVesselEnv()
+    assert np.all(np.isfinite(env.observation_space.low)) and np.all(
+        env.observation_space.high == OBSERVATION_BOUND
+    )
