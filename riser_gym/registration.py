@@ -13,12 +13,12 @@ __all__ = ["ENV_IDS", "register_envs"]
 
 #: Default episode: 100 s at the default control period of 0.1 s.
 MAX_EPISODE_STEPS = 1000
-#: Default sensor noise of the random task, in observation units (1 cm, 1e-5 rad).
-RANDOM_TASK_SENSOR_NOISE = 1e-3
+#: Sensor noise of the random task: laser displacement sensors [m] and inclinometers [rad].
+RANDOM_TASK_NOISE = {"displacement_noise": 1e-3, "slope_noise": 1e-5}
 
 ENV_IDS = {
     "RiserVessel3D-v0": {},
-    "RiserVessel3DRandom-v0": {"domain_randomization": True, "sensor_noise": RANDOM_TASK_SENSOR_NOISE},
+    "RiserVessel3DRandom-v0": {"domain_randomization": True, **RANDOM_TASK_NOISE},
 }
 
 

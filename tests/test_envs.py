@@ -201,7 +201,7 @@ def test_sb3_adapter_matches_dummy_vec_env(env_id):
 
 # ---------------------------------------------------------------------- task semantics
 def test_reward_parts_sum_and_match_their_definitions():
-    env = RiserVesselEnv(domain_randomization=True, sensor_noise=1e-3)
+    env = RiserVesselEnv(domain_randomization=True, displacement_noise=1e-3, slope_noise=1e-5)
     cfg = env.config
     env.reset(seed=2)
     previous = None
@@ -255,14 +255,23 @@ def test_initial_velocity_gives_exact_initial_rates():
 
 def test_sensor_noise_is_seeded_and_off_in_the_nominal_task():
     nominal = RiserVesselEnv()
-    clean = RiserVesselEnv(sensor_noise=0.0)
-    noisy = RiserVesselEnv(sensor_noise=1e-3)
+    clean = RiserVesselEnv(displacement_noise=0.0, slope_noise=0.0)
+    noisy = RiserVesselEnv(displacement_noise=1e-3, slope_noise=1e-5)
     obs_clean, _ = clean.reset(seed=0)
     np.testing.assert_array_equal(nominal.reset(seed=5)[0], obs_clean)
     obs_noisy, _ = noisy.reset(seed=0)
-    error = (obs_noisy - obs_clean)[:6]
-    assert 0 < np.abs(error).max() < 6e-3  # about 1e-3 observation units
-    np.testing.assert_array_equal(RiserVesselEnv(sensor_noise=1e-3).reset(seed=0)[0], obs_noisy)
+    physical = observation_to_measurements(obs_noisy - obs_clean, ObservationScales())
+    assert 0 < np.abs(physical["displacement"]).max() < 6e-3  # 1 mm standard deviation
+    assert 0 < np.abs(physical["slope"]).max() < 6e-5  # 1e-5 standard deviation
+    again = RiserVesselEnv(displacement_noise=1e-3, slope_noise=1e-5)
+    np.testing.assert_array_equal(again.reset(seed=0)[0], obs_noisy)
+    # the rates difference the noisy samples: noise on the velocities, about sqrt(2) 1 mm / 0.1 s
+    errors = []
+    for _ in range(200):
+        obs_a, *_ = noisy.step(np.zeros(3, dtype=np.float32))
+        obs_b, *_ = clean.step(np.zeros(3, dtype=np.float32))
+        errors.append(observation_to_measurements(obs_a - obs_b, ObservationScales())["velocity"])
+    assert np.std(errors) == pytest.approx(np.sqrt(2) * 1e-3 / 0.1, rel=0.15)
 
 
 def test_domain_randomization_draws_inside_the_ranges():
@@ -336,8 +345,8 @@ def test_render_draws_the_riser():
         ({"control_dt": 0.015}, "control_dt"),
         ({"n_elements": 2}, "n_elements"),
         ({"n_elements": 50.5}, "n_elements"),
-        ({"sensor_noise": -1e-3}, "sensor_noise"),
-        ({"sensor_noise": float("nan")}, "sensor_noise"),
+        ({"displacement_noise": -1e-3}, "displacement_noise"),
+        ({"slope_noise": float("nan")}, "slope_noise"),
         ({"vessel_disturbance": "storm"}, "vessel_disturbance"),
         ({"distributed_load": 3}, "distributed_load"),
         ({"displacement_weight": -1.0}, "displacement_weight"),

@@ -79,7 +79,7 @@ class DomainRandomization:
     disturbance_frequency_scale: tuple[float, float] = (0.8, 1.2)
     current_speed: tuple[float, float] = (0.0, 1.5)
     top_offset: tuple[float, float] = (-10.0, 10.0)
-    transverse_mode_amplitude: tuple[float, float] = (-1.0, 1.0)
+    transverse_mode_amplitude: tuple[float, float] = (-0.5, 0.5)
     axial_mode_amplitude: tuple[float, float] = (-0.1, 0.1)
     n_transverse_modes: int = 4
     n_axial_modes: int = 3

@@ -127,21 +127,16 @@ class RiserVesselSB3VecEnv(VecEnv):
 
 
 def _info_list(info: dict, rows) -> list[dict]:
-    """Per-env info dicts (plain Python values) from the task's batched info."""
-    out = []
-    for row in rows:
-        entry = {}
-        for key in INFO_KEYS:
-            value = info[key][row]
-            entry[key] = (
-                value.copy()
-                if isinstance(value, np.ndarray)
-                else value.item()
-                if hasattr(value, "item")
-                else value
-            )
-        out.append(entry)
-    return out
+    """Per-env info dicts (plain Python values, ``force`` a ``(3,)`` array) from the task's
+    batched info."""
+    rows = list(rows)
+    columns = [info[key][rows].tolist() for key in INFO_KEYS if key != "force"]
+    names = [key for key in INFO_KEYS if key != "force"] + ["force"]
+    forces = list(info["force"][rows])  # rows of a fresh array
+    return [
+        dict(zip(names, (*values, force), strict=True))
+        for *values, force in zip(*columns, forces, strict=True)
+    ]
 
 
 def make_sb3_vec_env(

@@ -26,8 +26,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from riser_gym.disturbances import resolve_distributed_load, resolve_vessel_disturbance
+from riser_gym.envs import _boundary
 from riser_gym.envs.randomization import DomainRandomization
-from riser_gym.measurements import ForceLimits, ObservationScales
+from riser_gym.measurements import OBSERVATION_SIZE, ForceLimits, ObservationScales
 from riser_gym.params import RiserParams
 from riser_gym.simulator import RiserSimulator
 
@@ -69,10 +70,12 @@ class TaskConfig:
         control_dt: control period [s]; a whole multiple of the simulator's step.
         n_elements: finite elements along the riser.
         domain_randomization: draw the plant of every episode (:class:`DomainRandomization`).
-        sensor_noise: standard deviation of the Gaussian noise on the sampled top displacement
-            and slope, in observation units (a fraction of :class:`ObservationScales`:
-            ``1e-3`` is 1 cm and 1e-5 rad). The rates, differences of the noisy samples,
-            carry it amplified by ``sqrt(2) / control_dt``.
+        displacement_noise: standard deviation [m] of the Gaussian noise of the laser sensors
+            on the sampled top displacement ``p, q, r`` (0: off; the random task has 1e-3).
+        slope_noise: standard deviation [rad] of the inclinometers' noise on the sampled top
+            slopes (0: off; the random task has 1e-5, about 0.0006 degrees). The rates,
+            backward differences of the noisy samples, carry the noise amplified by
+            ``sqrt(2) / control_dt`` (14 for 0.1 s): 1 mm gives 1.4 cm/s on the velocities.
         vessel_disturbance: ``"paper"`` or ``"none"``; the centre of the random draw.
         distributed_load: ``"current"`` or ``"none"``; the centre of the random draw.
         displacement_weight: ``w_x`` [1/m^2] on the mean-square displacement.
@@ -90,7 +93,8 @@ class TaskConfig:
     control_dt: float = 0.1
     n_elements: int = 100
     domain_randomization: bool = False
-    sensor_noise: float = 0.0
+    displacement_noise: float = 0.0
+    slope_noise: float = 0.0
     vessel_disturbance: str = "paper"
     distributed_load: str = "current"
     displacement_weight: float = 0.01
@@ -110,7 +114,8 @@ class TaskConfig:
         if not isinstance(self.domain_randomization, (bool, np.bool_)):
             raise ValueError(f"domain_randomization must be True or False, got {self.domain_randomization!r}")
         object.__setattr__(self, "domain_randomization", bool(self.domain_randomization))
-        object.__setattr__(self, "sensor_noise", _number("sensor_noise", self.sensor_noise, strict=False))
+        for name in ("displacement_noise", "slope_noise"):
+            object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         for name in ("displacement_weight", "effort_weight", "rate_weight"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         object.__setattr__(self, "displacement_limit", _number("displacement_limit", self.displacement_limit))
@@ -173,42 +178,53 @@ class RiserTask:
         self.force_limits = config.limits.vector()
         scales = config.scales.vector()
         self._inverse_scales = 1.0 / scales
-        self._noise_std = config.sensor_noise * scales[:6]
-        self._inverse_2h = 1.0 / (2.0 * self.sim.h)
+        self._noise_std = np.repeat([config.displacement_noise, config.slope_noise], 3)
         # trapezoidal weights of (1/l) int ds over the nodes
-        self._mean_weights = np.full(config.n_elements + 1, 1.0 / config.n_elements)
-        self._mean_weights[[0, -1]] *= 0.5
+        self._node_weights = np.full(config.n_elements + 1, 1.0 / config.n_elements)
+        self._node_weights[[0, -1]] *= 0.5
+        self._cost_weights = np.array([config.displacement_weight, config.effort_weight, config.rate_weight])
         self._limit_cost = config.displacement_weight * config.displacement_limit**2
+        self._all = np.ones(num_envs, dtype=bool)
+        self._no_noise = np.zeros((num_envs, 6))
+        # per-env state of the sensors and the rate cost
         self._sample = np.zeros((num_envs, 6))
         self._previous_action = np.zeros((num_envs, 3))
         self._has_previous_action = np.zeros(num_envs, dtype=bool)
         self.elapsed_steps = np.zeros(num_envs, dtype=np.int64)
 
-    # ------------------------------------------------------------------ sensors
-    def _measure(self, x: np.ndarray, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
-        """Sampled top displacement and slope ``(k, 6)`` of the fields ``x`` ``(k, 3, N + 1)``
-        of envs ``envs``, with sensor noise (the slope by a second-order one-sided difference)."""
-        top = x[:, :, -3:]
-        sample = np.empty((len(top), 6))
-        sample[:, :3] = top[:, :, 2]
-        sample[:, 3:] = (3.0 * top[:, :, 2] - 4.0 * top[:, :, 1] + top[:, :, 0]) * self._inverse_2h
-        if self.config.sensor_noise > 0.0:
-            for row, e in enumerate(envs):
-                sample[row] += self._noise_std * rngs[e].standard_normal(6)
-        return sample
+    def _noise(self, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
+        """Sensor noise ``(num_envs, 6)`` [m, 1] on the sampled displacement and slope of ``envs``."""
+        if not self._noise_std.any():
+            return self._no_noise
+        noise = np.zeros((self.num_envs, 6))
+        for e in envs:
+            noise[e] = self._noise_std * rngs[e].standard_normal(6)
+        return noise
 
-    def _observe(self, sample: np.ndarray, rates: np.ndarray, all_finite: bool) -> np.ndarray:
-        obs = np.concatenate((sample, rates), axis=1)
-        obs *= self._inverse_scales
-        if not all_finite:  # a frozen non-finite env still needs an observation inside the space
-            obs = np.nan_to_num(obs, nan=0.0, posinf=OBSERVATION_BOUND, neginf=-OBSERVATION_BOUND)
-        obs.clip(-OBSERVATION_BOUND, OBSERVATION_BOUND, out=obs)
-        return obs.astype(np.float32)
-
-    def _node_mean(self, values: np.ndarray) -> np.ndarray:
-        """``(1/l) int ds`` of ``(k, N + 1)`` nodal values, row by row (no BLAS, so that a row's
-        result does not depend on the batch size: the vector env equals single envs exactly)."""
-        return (values * self._mean_weights).sum(axis=1)
+    def _observe_and_score(self, active: np.ndarray, noise: np.ndarray, action: np.ndarray):
+        """Sensors and costs of the ``active`` envs (the fused loop of :mod:`._boundary`)."""
+        observation = np.zeros((self.num_envs, OBSERVATION_SIZE), dtype=np.float32)
+        costs = np.empty((self.num_envs, 4))
+        max_abs = np.empty(self.num_envs)
+        _boundary.observe_and_score(
+            self.sim.displacement,
+            active,
+            noise,
+            self._sample,
+            1.0 / self.config.control_dt,
+            1.0 / (2.0 * self.sim.h),
+            self._inverse_scales,
+            OBSERVATION_BOUND,
+            self._node_weights,
+            action,
+            self._previous_action,
+            self._has_previous_action,
+            self._cost_weights,
+            observation,
+            costs,
+            max_abs,
+        )
+        return observation, costs, max_abs
 
     # ------------------------------------------------------------------ episode
     def reset(self, ids, rngs: Sequence[np.random.Generator], options: dict | None = None):
@@ -220,7 +236,7 @@ class RiserTask:
         exact top values; at rest they are zero (no sample precedes the first).
 
         Returns:
-            ``(observation (k, 12) float32, info dict of (k, ...) arrays)``.
+            ``(observation (k, 12) float32, info dict of (k, ...) arrays)`` for the ``k`` ids.
         """
         ids = np.asarray(ids, dtype=np.int64)
         options = dict(options or {})
@@ -243,27 +259,32 @@ class RiserTask:
         if options.get("displacement") is not None:
             displacement = options["displacement"]
         self.sim.reset(displacement=displacement, velocity=options.get("velocity"), env_ids=ids)
-        x = self.sim.displacement[ids]
-        sample = self._measure(x, ids, rngs)
-        self._sample[ids] = sample
+        active = np.zeros(self.num_envs, dtype=bool)
+        active[ids] = True
+        observation, costs, _ = self._observe_and_score(
+            active, self._noise(ids, rngs), np.zeros((self.num_envs, 3))
+        )
+        observation = observation[ids]
+        if options.get("velocity") is None:
+            observation[:, 6:] = 0.0
+        else:
+            rates = np.concatenate([self.sim.top_velocity[ids], self.sim.top_slope_rate[ids]], axis=1)
+            scaled = rates * self._inverse_scales[6:]
+            observation[:, 6:] = np.clip(scaled, -OBSERVATION_BOUND, OBSERVATION_BOUND)
         self._previous_action[ids] = 0.0
         self._has_previous_action[ids] = False
         self.elapsed_steps[ids] = 0
-        if options.get("velocity") is None:
-            rates = np.zeros((len(ids), 6))
-        else:
-            rates = np.concatenate([self.sim.top_velocity[ids], self.sim.top_slope_rate[ids]], axis=1)
         k = len(ids)
         info = {
             "displacement_cost": np.zeros(k),
             "effort_cost": np.zeros(k),
             "rate_cost": np.zeros(k),
-            "mean_square_displacement": self._node_mean((x * x).sum(axis=1)),
+            "mean_square_displacement": costs[ids, 3],
             "time": np.zeros(k),
             "force": np.zeros((k, 3)),
             "termination_reason": np.full(k, NOT_TERMINATED, dtype=object),
         }
-        return self._observe(sample, rates, True), info
+        return observation, info
 
     def check_action(self, action) -> np.ndarray:
         """The ``(num_envs, 3)`` float action, refusing wrong shapes and non-finite values."""
@@ -283,62 +304,44 @@ class RiserTask:
 
         ``skip`` (bool mask) marks envs the caller will reset right after: they are advanced
         with the batch (the simulator steps all envs), but draw no noise and leave their
-        bookkeeping alone, so their generators stay aligned with a single env's. The
-        returned arrays then cover only the other envs, in order.
+        sensor and cost state alone, so their generators stay aligned with a single env's;
+        their rows of the returned arrays are meaningless.
 
         Returns:
             ``(observation, reward, terminated, truncated, info)`` arrays over the batch.
         """
         config = self.config
-        action = np.clip(self.check_action(action), -1.0, 1.0)
+        action = self.check_action(action).clip(-1.0, 1.0)
         force = action * self.force_limits
         self.sim.advance(force, config.control_dt)
-        x, finite, t = self.sim.displacement, self.sim.finite, self.sim.t
-        if skip is None:
-            ids, envs = slice(None), range(self.num_envs)
-        else:
-            ids = envs = np.flatnonzero(~skip)
-            x, finite, t, action, force = x[ids], finite[ids], t[ids], action[ids], force[ids]
-        all_finite = bool(finite.all())
-
-        sample = self._measure(x, envs, rngs)
-        rates = (sample - self._sample[ids]) * (1.0 / config.control_dt)
-        self._sample[ids] = sample
-        observation = self._observe(sample, rates, all_finite)
-
-        squared = x * x
-        mean_square = self._node_mean(squared.sum(axis=1))
-        beyond = squared.max(axis=(1, 2)) > config.displacement_limit**2
-        displacement_cost = config.displacement_weight * mean_square
-        effort_cost = config.effort_weight * (action * action).sum(axis=1)
-        change = action - self._previous_action[ids]
-        if not self._has_previous_action.all():  # the first command of an episode has no rate
-            change[~self._has_previous_action[ids]] = 0.0
-            self._has_previous_action[ids] = True
-        rate_cost = config.rate_weight * (change * change).sum(axis=1)
-        self._previous_action[ids] = action
-
+        active = self._all if skip is None else ~skip
+        noise = self._noise(range(self.num_envs) if skip is None else np.flatnonzero(active), rngs)
+        observation, costs, max_abs = self._observe_and_score(active, noise, action)
+        displacement_cost, effort_cost, rate_cost, mean_square = costs.T
+        finite = self.sim.finite
+        beyond = max_abs > config.displacement_limit
         terminated = beyond
-        reason = np.full(len(mean_square), NOT_TERMINATED, dtype=object)
-        if not all_finite:
+        reason = np.full(self.num_envs, NOT_TERMINATED, dtype=object)
+        if not finite.all():
             displacement_cost = np.where(finite, displacement_cost, self._limit_cost)
             mean_square = np.where(finite, mean_square, np.nan)
+            beyond = beyond & finite
             terminated = beyond | ~finite
         if terminated.any():
             reason[beyond] = DISPLACEMENT_LIMIT
             reason[~finite] = NON_FINITE
         reward = -(displacement_cost + effort_cost + rate_cost)
-        self.elapsed_steps[ids] += 1
+        self.elapsed_steps += 1
         if config.max_episode_steps is None:
-            truncated = np.zeros(len(reward), dtype=bool)
+            truncated = np.zeros(self.num_envs, dtype=bool)
         else:
-            truncated = self.elapsed_steps[ids] >= config.max_episode_steps
+            truncated = self.elapsed_steps >= config.max_episode_steps
         info = {
             "displacement_cost": displacement_cost,
             "effort_cost": effort_cost,
             "rate_cost": rate_cost,
             "mean_square_displacement": mean_square,
-            "time": t,
+            "time": self.sim.t,
             "force": force,
             "termination_reason": reason,
         }

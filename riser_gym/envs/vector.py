@@ -108,41 +108,25 @@ class RiserVesselVectorEnv(VectorEnv):
         return observation, self._masked(_scatter(info, ids, self.num_envs), mask)
 
     def step(self, actions):
-        autoreset = self._autoreset
-        skip = autoreset if autoreset.any() else None
+        skip = self._autoreset if self._autoreset.any() else None
         obs, reward, terminated, truncated, info = self.task.step(actions, self._generators, skip)
-        if skip is not None:
-            active = np.flatnonzero(~skip)
-            reset_ids = np.flatnonzero(skip)
-            reset_obs, reset_info = self.task.reset(reset_ids, self._generators)
-            full_obs = np.empty((self.num_envs, obs.shape[1]), dtype=np.float32)
-            full_obs[active], full_obs[reset_ids] = obs, reset_obs
-            full_reward = np.zeros(self.num_envs)
-            full_reward[active] = reward
-            full_terminated = np.zeros(self.num_envs, dtype=bool)
-            full_terminated[active] = terminated
-            full_truncated = np.zeros(self.num_envs, dtype=bool)
-            full_truncated[active] = truncated
-            merged = {}
+        if skip is not None:  # NEXT_STEP autoreset: these envs start over instead of stepping
+            ids = np.flatnonzero(skip)
+            obs[ids], reset_info = self.task.reset(ids, self._generators)
+            reward[ids], terminated[ids], truncated[ids] = 0.0, False, False
             for key in INFO_KEYS:
-                merged[key] = np.empty((self.num_envs, *info[key].shape[1:]), dtype=info[key].dtype)
-                merged[key][active], merged[key][reset_ids] = info[key], reset_info[key]
-            obs, reward, terminated, truncated, info = (
-                full_obs,
-                full_reward,
-                full_terminated,
-                full_truncated,
-                merged,
-            )
+                info[key][ids] = reset_info[key]
         self._autoreset = terminated | truncated
         return obs, reward, terminated, truncated, self._masked(info, self._mask)
 
     @staticmethod
     def _masked(info: dict, mask: np.ndarray) -> dict:
+        """Gymnasium's vector info: each key's array and its ``"_" + key`` mask (one shared copy)."""
+        mask = mask.copy()
         out = {}
         for key in INFO_KEYS:
             out[key] = info[key]
-            out["_" + key] = mask.copy()
+            out["_" + key] = mask
         return out
 
     def render(self):

@@ -1,0 +1,142 @@
+"""Env throughput: the single env, the native vector env and SB3 adapter, against
+Gymnasium's ``SyncVectorEnv`` and SB3's ``DummyVecEnv`` of the single env.
+
+    python benchmarks/envs.py                # steps per second, side by side
+    python benchmarks/envs.py --scores       # also the nominal scores of zero / adaptive / sgn
+
+Every figure is the best of ``--repeats`` timed runs of ``--steps`` vector steps (after a
+warm-up that compiles the kernel), so that another process on the machine costs a repeat,
+not the figure. Actions are zero (the cost of a step does not depend on them). The rate is
+env steps per second: vector steps times ``num_envs``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import riser_gym  # noqa: F401  (registers the ids)
+from riser_gym.envs import RiserVesselVectorEnv
+
+ENV_ID = "RiserVessel3D-v0"
+#: A time limit never reached while timing (no resets inside the timed loops).
+NO_LIMIT = 10**9
+
+
+def _best_rate(step, num_envs: int, steps: int, repeats: int) -> float:
+    """Env steps per second of ``step()`` (one call steps ``num_envs`` envs), best of ``repeats``."""
+    for _ in range(10):
+        step()
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(steps):
+            step()
+        best = min(best, time.perf_counter() - start)
+    return num_envs * steps / best
+
+
+def single_env_rates(steps: int, repeats: int) -> dict[str, float]:
+    raw = riser_gym.envs.RiserVesselEnv()
+    raw.reset(seed=0)
+    wrapped = gym.make(ENV_ID, max_episode_steps=NO_LIMIT)
+    wrapped.reset(seed=0)
+    action = np.zeros(3, dtype=np.float32)
+    return {
+        "RiserVesselEnv.step (raw)": _best_rate(lambda: raw.step(action), 1, steps, repeats),
+        "gym.make(id).step (wrapped)": _best_rate(lambda: wrapped.step(action), 1, steps, repeats),
+    }
+
+
+def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from riser_gym.envs.sb3 import RiserVesselSB3VecEnv
+
+    actions = np.zeros((num_envs, 3), dtype=np.float32)
+    native = RiserVesselVectorEnv(num_envs=num_envs, max_episode_steps=None)
+    sb3 = RiserVesselSB3VecEnv(num_envs=num_envs, max_episode_steps=None)
+    sync = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode="sync", max_episode_steps=NO_LIMIT)
+    dummy = DummyVecEnv([lambda: gym.make(ENV_ID, max_episode_steps=NO_LIMIT) for _ in range(num_envs)])
+    native.reset(seed=0)
+    sync.reset(seed=0)
+    sb3.reset()
+    dummy.reset()
+    return {
+        "native vector env": _best_rate(lambda: native.step(actions), num_envs, steps, repeats),
+        "SB3 adapter (RiserVesselSB3VecEnv)": _best_rate(lambda: sb3.step(actions), num_envs, steps, repeats),
+        "SyncVectorEnv of the single env": _best_rate(lambda: sync.step(actions), num_envs, steps, repeats),
+        "DummyVecEnv of the single env": _best_rate(lambda: dummy.step(actions), num_envs, steps, repeats),
+    }
+
+
+def nominal_scores() -> None:
+    """Episode cost of zero, the paper's adaptive law and the sgn law on the nominal task."""
+    from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
+    from baselines.classical import PDController, ZeroController
+
+    env = gym.make(ENV_ID)
+    print(f"\nNominal task {ENV_ID}, one episode (100 s), seed 0; cost = -return (lower is better)")
+    header = ("policy", "total", "displacement", "effort", "rate", "max |a| (u, v, w)")
+    print("{:>10} {:>9} {:>13} {:>8} {:>8} {:>22}".format(*header))
+    for name, policy_class in [
+        ("zero", ZeroController),
+        ("adaptive", AdaptiveRobustController),
+        ("sgn", SgnAdaptiveController),
+        ("PD", PDController),
+    ]:
+        policy = policy_class.from_env(env)
+        obs, _ = env.reset(seed=0)
+        parts = dict.fromkeys(("displacement_cost", "effort_cost", "rate_cost"), 0.0)
+        peak = np.zeros(3)
+        done, start, total = False, True, 0.0
+        while not done:
+            action, _ = policy.predict(obs, episode_start=np.array([start]))
+            start = False
+            peak = np.maximum(peak, np.abs(action))
+            obs, reward, terminated, truncated, info = env.step(action)
+            total -= reward
+            for key in parts:
+                parts[key] += info[key]
+            done = terminated or truncated
+        peak_text = ", ".join(f"{p:.3f}" for p in peak)
+        print(
+            f"{name:>10} {total:9.2f} {parts['displacement_cost']:13.2f} {parts['effort_cost']:8.2f} "
+            f"{parts['rate_cost']:8.2f} {peak_text:>22}"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--steps", type=int, default=300, help="vector steps per timed run")
+    parser.add_argument("--repeats", type=int, default=5, help="timed runs; the best is reported")
+    parser.add_argument("--scores", action="store_true", help="also score the reference laws")
+    args = parser.parse_args()
+
+    print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, numpy {np.__version__}")
+    single = single_env_rates(10 * args.steps, args.repeats)
+    print("\nSingle env (nominal task, control period 0.1 s = 10 simulator steps)")
+    for name, rate in single.items():
+        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step")
+
+    for num_envs in (8, 64):
+        steps = max(20, args.steps * 8 // num_envs)
+        rates = vector_rates(num_envs, steps, args.repeats)
+        sync = rates["SyncVectorEnv of the single env"]
+        print(f"\n{num_envs} envs (env steps per second; ratio to SyncVectorEnv)")
+        for name, rate in rates.items():
+            print(f"  {name:36s} {rate:10.0f}   x{rate / sync:6.1f}")
+
+    if args.scores:
+        nominal_scores()
+
+
+if __name__ == "__main__":
+    main()
