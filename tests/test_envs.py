@@ -218,6 +218,9 @@ def test_reward_parts_sum_and_match_their_definitions():
         expected_rate = 0.0 if previous is None else cfg.rate_weight * np.sum((clipped - previous) ** 2)
         assert info["rate_cost"] == pytest.approx(expected_rate, rel=1e-12, abs=1e-300)
         np.testing.assert_allclose(info["force"], action_to_force(action, cfg.limits))
+        assert info["max_displacement"] == np.abs(x).max()
+        np.testing.assert_array_equal(info["top_displacement"], env.task.sim.top_displacement[0])
+        np.testing.assert_allclose(info["top_slope"], env.task.sim.top_slope[0], rtol=1e-12)
         previous = clipped
     assert info["rate_cost"] > 0 and info["effort_cost"] > 0
 
@@ -407,6 +410,14 @@ def test_out_of_range_actions_are_clipped():
     *_, info = env.step(np.array([3.0, -2.0, 0.5], dtype=np.float32))
     np.testing.assert_array_equal(info["force"], [1e7, -1e7, 0.5 * 2e6])
     assert env.config.limits == ForceLimits()
+
+
+def test_vector_env_renders_every_env():
+    env = RiserVesselVectorEnv(num_envs=2, render_mode="rgb_array")
+    env.reset(seed=0)
+    frames = env.render()
+    assert len(frames) == 2 and frames[0].ndim == 3
+    env.close()
 
 
 def test_observation_bounds_are_finite():

@@ -38,6 +38,7 @@ def observe_and_score(
     observation,
     costs,
     max_abs,
+    top,
 ):
     """For every ``active`` env ``e``, from its field ``x[e]`` ``(3, N + 1)``:
 
@@ -48,7 +49,8 @@ def observe_and_score(
     * ``costs[e] = (w_x * mean_square, w_u |a|^2, w_du |a - a_prev|^2, mean_square)`` with
       ``weights = (w_x, w_u, w_du)``, no rate term where ``has_previous_action[e]`` is false;
       then ``previous_action[e] = a`` and ``has_previous_action[e] = True``;
-    * ``max_abs[e]``: the largest ``|x|`` over nodes and directions.
+    * ``max_abs[e]``: the largest ``|x|`` over nodes and directions; ``top[e]``: the exact
+      (noise-free) top displacement and slope.
     """
     n, _, m = x.shape
     sample = np.empty(6)
@@ -56,9 +58,11 @@ def observe_and_score(
         if not active[e]:
             continue
         for axis in range(3):
-            top = x[e, axis, m - 1]
-            sample[axis] = top + noise[e, axis]
-            slope = (3.0 * top - 4.0 * x[e, axis, m - 2] + x[e, axis, m - 3]) * inverse_2h
+            end = x[e, axis, m - 1]
+            slope = (3.0 * end - 4.0 * x[e, axis, m - 2] + x[e, axis, m - 3]) * inverse_2h
+            top[e, axis] = end
+            top[e, 3 + axis] = slope
+            sample[axis] = end + noise[e, axis]
             sample[3 + axis] = slope + noise[e, 3 + axis]
         for k in range(6):
             rate = (sample[k] - previous_sample[e, k]) * inverse_control_dt

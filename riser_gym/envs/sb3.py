@@ -126,17 +126,18 @@ class RiserVesselSB3VecEnv(VecEnv):
         return state
 
 
+#: Info entries that are ``(3,)`` arrays per env.
+_VECTOR_KEYS = ("top_displacement", "top_slope", "force")
+
+
 def _info_list(info: dict, rows) -> list[dict]:
-    """Per-env info dicts (plain Python values, ``force`` a ``(3,)`` array) from the task's
-    batched info."""
+    """Per-env info dicts (plain Python values, ``(3,)`` arrays for :data:`_VECTOR_KEYS`) from
+    the task's batched info."""
     rows = list(rows)
-    columns = [info[key][rows].tolist() for key in INFO_KEYS if key != "force"]
-    names = [key for key in INFO_KEYS if key != "force"] + ["force"]
-    forces = list(info["force"][rows])  # rows of a fresh array
-    return [
-        dict(zip(names, (*values, force), strict=True))
-        for *values, force in zip(*columns, forces, strict=True)
-    ]
+    names = [key for key in INFO_KEYS if key not in _VECTOR_KEYS] + list(_VECTOR_KEYS)
+    columns = [info[key][rows].tolist() for key in INFO_KEYS if key not in _VECTOR_KEYS]
+    columns += [list(info[key][rows]) for key in _VECTOR_KEYS]  # rows of fresh arrays
+    return [dict(zip(names, values, strict=True)) for values in zip(*columns, strict=True)]
 
 
 def make_sb3_vec_env(

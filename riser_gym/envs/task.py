@@ -34,12 +34,20 @@ from riser_gym.simulator import RiserSimulator
 
 __all__ = ["INFO_KEYS", "TaskConfig", "RiserTask"]
 
-#: Keys of every step's and reset's ``info`` (the same at reset, with zero costs and force).
+#: Keys of every step's and reset's ``info`` (the same at reset, with zero costs and force):
+#: the three cost parts; ``mean_square_displacement`` [m^2] and ``max_displacement`` [m] (the
+#: largest ``|p|, |q|, |r|`` over the nodes) of the whole riser; the exact, noise-free
+#: ``top_displacement`` [m] and ``top_slope`` ``(3,)`` (for analysis: the agent observes only
+#: the sampled, noisy ones); ``time`` [s]; the applied ``force`` ``(3,)`` [N]; and
+#: ``termination_reason``.
 INFO_KEYS = (
     "displacement_cost",
     "effort_cost",
     "rate_cost",
     "mean_square_displacement",
+    "max_displacement",
+    "top_displacement",
+    "top_slope",
     "time",
     "force",
     "termination_reason",
@@ -206,6 +214,7 @@ class RiserTask:
         observation = np.zeros((self.num_envs, OBSERVATION_SIZE), dtype=np.float32)
         costs = np.empty((self.num_envs, 4))
         max_abs = np.empty(self.num_envs)
+        top = np.empty((self.num_envs, 6))
         _boundary.observe_and_score(
             self.sim.displacement,
             active,
@@ -223,8 +232,9 @@ class RiserTask:
             observation,
             costs,
             max_abs,
+            top,
         )
-        return observation, costs, max_abs
+        return observation, costs, max_abs, top
 
     # ------------------------------------------------------------------ episode
     def reset(self, ids, rngs: Sequence[np.random.Generator], options: dict | None = None):
@@ -261,7 +271,7 @@ class RiserTask:
         self.sim.reset(displacement=displacement, velocity=options.get("velocity"), env_ids=ids)
         active = np.zeros(self.num_envs, dtype=bool)
         active[ids] = True
-        observation, costs, _ = self._observe_and_score(
+        observation, costs, max_abs, top = self._observe_and_score(
             active, self._noise(ids, rngs), np.zeros((self.num_envs, 3))
         )
         observation = observation[ids]
@@ -280,6 +290,9 @@ class RiserTask:
             "effort_cost": np.zeros(k),
             "rate_cost": np.zeros(k),
             "mean_square_displacement": costs[ids, 3],
+            "max_displacement": max_abs[ids],
+            "top_displacement": top[ids, :3],
+            "top_slope": top[ids, 3:],
             "time": np.zeros(k),
             "force": np.zeros((k, 3)),
             "termination_reason": np.full(k, NOT_TERMINATED, dtype=object),
@@ -316,7 +329,7 @@ class RiserTask:
         self.sim.advance(force, config.control_dt)
         active = self._all if skip is None else ~skip
         noise = self._noise(range(self.num_envs) if skip is None else np.flatnonzero(active), rngs)
-        observation, costs, max_abs = self._observe_and_score(active, noise, action)
+        observation, costs, max_abs, top = self._observe_and_score(active, noise, action)
         displacement_cost, effort_cost, rate_cost, mean_square = costs.T
         finite = self.sim.finite
         beyond = max_abs > config.displacement_limit
@@ -341,6 +354,9 @@ class RiserTask:
             "effort_cost": effort_cost,
             "rate_cost": rate_cost,
             "mean_square_displacement": mean_square,
+            "max_displacement": max_abs,
+            "top_displacement": top[:, :3],
+            "top_slope": top[:, 3:],
             "time": self.sim.t,
             "force": force,
             "termination_reason": reason,
