@@ -2,12 +2,14 @@
 Gymnasium's ``SyncVectorEnv`` and SB3's ``DummyVecEnv`` of the single env.
 
     python benchmarks/envs.py                # steps per second, side by side
-    python benchmarks/envs.py --scores       # also the nominal scores of zero / adaptive / sgn
+    python benchmarks/envs.py --scores       # also the reference laws' scores on both tasks
 
 Every figure is the best of ``--repeats`` timed runs of ``--steps`` vector steps (after a
 warm-up that compiles the kernel), so that another process on the machine costs a repeat,
 not the figure. Actions are zero (the cost of a step does not depend on them). The rate is
-env steps per second: vector steps times ``num_envs``.
+env steps per second: vector steps times ``num_envs``. "simulator alone" is
+``RiserSimulator.advance`` over one control period with no env around it: the physics floor
+that no env on the same machine can beat.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 
 import riser_gym  # noqa: F401  (registers the ids)
 from riser_gym.envs import RiserVesselVectorEnv
+from riser_gym.simulator import RiserSimulator
 
 ENV_ID = "RiserVessel3D-v0"
 #: A time limit never reached while timing (no resets inside the timed loops).
@@ -42,12 +45,15 @@ def _best_rate(step, num_envs: int, steps: int, repeats: int) -> float:
 
 
 def single_env_rates(steps: int, repeats: int) -> dict[str, float]:
+    sim = RiserSimulator()
+    force = np.zeros(3)
     raw = riser_gym.envs.RiserVesselEnv()
     raw.reset(seed=0)
     wrapped = gym.make(ENV_ID, max_episode_steps=NO_LIMIT)
     wrapped.reset(seed=0)
     action = np.zeros(3, dtype=np.float32)
     return {
+        "simulator alone (the floor)": _best_rate(lambda: sim.advance(force, 0.1), 1, steps, repeats),
         "RiserVesselEnv.step (raw)": _best_rate(lambda: raw.step(action), 1, steps, repeats),
         "gym.make(id).step (wrapped)": _best_rate(lambda: wrapped.step(action), 1, steps, repeats),
     }
@@ -67,7 +73,10 @@ def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     sync.reset(seed=0)
     sb3.reset()
     dummy.reset()
+    sim = RiserSimulator(num_envs=num_envs)
+    forces = np.zeros((num_envs, 3))
     return {
+        "simulator alone (the floor)": _best_rate(lambda: sim.advance(forces, 0.1), num_envs, steps, repeats),
         "native vector env": _best_rate(lambda: native.step(actions), num_envs, steps, repeats),
         "SB3 adapter (RiserVesselSB3VecEnv)": _best_rate(lambda: sb3.step(actions), num_envs, steps, repeats),
         "SyncVectorEnv of the single env": _best_rate(lambda: sync.step(actions), num_envs, steps, repeats),
@@ -75,13 +84,14 @@ def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     }
 
 
-def nominal_scores() -> None:
-    """Episode cost of zero, the paper's adaptive law and the sgn law on the nominal task."""
+def reference_scores(env_id: str, episodes: int) -> None:
+    """Episode cost and its parts of zero, the paper's adaptive law, the sgn law and the tuned
+    PD on ``episodes`` episodes of ``env_id`` (env ``i`` seeded ``i``), in one batch."""
     from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
     from baselines.classical import PDController, ZeroController
 
-    env = gym.make(ENV_ID)
-    print(f"\nNominal task {ENV_ID}, one episode (100 s), seed 0; cost = -return (lower is better)")
+    env = gym.make_vec(env_id, num_envs=episodes)
+    print(f"\n{env_id}: mean over {episodes} episode(s) of 100 s, seeds 0..{episodes - 1}; cost = -return")
     header = ("policy", "total", "displacement", "effort", "rate", "max |a| (u, v, w)")
     print("{:>10} {:>9} {:>13} {:>8} {:>8} {:>22}".format(*header))
     for name, policy_class in [
@@ -92,29 +102,28 @@ def nominal_scores() -> None:
     ]:
         policy = policy_class.from_env(env)
         obs, _ = env.reset(seed=0)
-        parts = dict.fromkeys(("displacement_cost", "effort_cost", "rate_cost"), 0.0)
+        parts = {key: np.zeros(episodes) for key in ("displacement_cost", "effort_cost", "rate_cost")}
         peak = np.zeros(3)
-        done, start, total = False, True, 0.0
-        while not done:
-            action, _ = policy.predict(obs, episode_start=np.array([start]))
-            start = False
-            peak = np.maximum(peak, np.abs(action))
-            obs, reward, terminated, truncated, info = env.step(action)
-            total -= reward
+        start = np.ones(episodes, dtype=bool)
+        for _ in range(env.config.max_episode_steps):  # exactly one episode per env
+            action, _ = policy.predict(obs, episode_start=start)
+            start[:] = False
+            peak = np.maximum(peak, np.abs(action).max(axis=0))
+            obs, _, terminated, _, info = env.step(action)
             for key in parts:
                 parts[key] += info[key]
-            done = terminated or truncated
+            if terminated.any():
+                raise RuntimeError(f"{name} ended an episode early: {info['termination_reason']}")
+        means = {key: value.mean() for key, value in parts.items()}
         peak_text = ", ".join(f"{p:.3f}" for p in peak)
         print(
-            f"{name:>10} {total:9.2f} {parts['displacement_cost']:13.2f} {parts['effort_cost']:8.2f} "
-            f"{parts['rate_cost']:8.2f} {peak_text:>22}"
+            f"{name:>10} {sum(means.values()):9.2f} {means['displacement_cost']:13.2f} "
+            f"{means['effort_cost']:8.2f} {means['rate_cost']:8.2f} {peak_text:>22}"
         )
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=300, help="vector steps per timed run")
     parser.add_argument("--repeats", type=int, default=5, help="timed runs; the best is reported")
     parser.add_argument("--scores", action="store_true", help="also score the reference laws")
@@ -135,7 +144,8 @@ def main() -> None:
             print(f"  {name:36s} {rate:10.0f}   x{rate / sync:6.1f}")
 
     if args.scores:
-        nominal_scores()
+        reference_scores("RiserVessel3D-v0", 1)
+        reference_scores("RiserVessel3DRandom-v0", 16)
 
 
 if __name__ == "__main__":

@@ -93,7 +93,13 @@ def observation_to_measurements(observation, scales: ObservationScales) -> dict[
 
 @dataclass(frozen=True)
 class ForceLimits:
-    """Per-axis force limits [N]: an action of +-1 on an axis is +-limit newtons."""
+    """Per-axis force limits [N]: an action of +-1 on an axis is +-limit newtons.
+
+    Measured (``python benchmarks/envs.py --scores``): the paper's adaptive law peaks at
+    2.1e6, 2.2e6, 1.2e5 N on the nominal task (21 %, 22 %, 6 % of these limits) and at
+    26 %, 21 %, 8 % over 16 random-task episodes, so it is never saturated; the limits leave
+    a learning agent (and the tuned PD, which saturates early) four times that authority.
+    """
 
     u: float = 1.0e7
     v: float = 1.0e7

@@ -422,6 +422,4 @@ def test_vector_env_renders_every_env():
 
 def test_observation_bounds_are_finite():
     env = RiserVesselEnv()
-    assert np.all(np.isfinite(env.observation_space.low)) and np.all(
-        env.observation_space.high == OBSERVATION_BOUND
-    )
+    assert np.all(np.isfinite(env.observation_space.low)) and np.all(env.observation_space.high == OBSERVATION_BOUND)

@@ -27,9 +27,7 @@ def _interval(name: str, bounds, positive: bool = False) -> tuple[float, float]:
         raise ValueError(f"DomainRandomization.{name} must be a (low, high) pair, got {bounds!r}") from None
     if not (math.isfinite(low) and math.isfinite(high)) or low > high or (positive and low <= 0):
         kind = "positive " if positive else ""
-        raise ValueError(
-            f"DomainRandomization.{name} must be a finite {kind}(low, high), low <= high, got {bounds!r}"
-        )
+        raise ValueError(f"DomainRandomization.{name} must be a finite {kind}(low, high), low <= high, got {bounds!r}")
     return (low, high)
 
 
@@ -64,9 +62,9 @@ class DomainRandomization:
             transverse modes 2..``n_transverse_modes`` on p and q.
         axial_mode_amplitude: likewise for the axial modes 2..``n_axial_modes`` on r.
 
-    The first (vessel-swing) linear mode of each direction is within 0.3 % (transverse) and
-    1 % (axial) of the straight line ``s / l``; the line stands in for it, so that the
-    paper's initial shape is exactly in the family.
+    The first (vessel-swing) linear mode of each direction is within 0.33 % of the straight
+    line ``s / l`` on the nominal plant (0.41 % at the lightest vessel of the ranges); the line
+    stands in for it, so that the paper's initial shape is exactly in the family.
     """
 
     mass_scale: tuple[float, float] = (0.8, 1.2)
@@ -143,12 +141,8 @@ class DomainRandomization:
             axes.append(
                 SineSeries(
                     mean=axis.mean * uniform(self.disturbance_mean_scale),
-                    amplitudes=tuple(
-                        np.asarray(axis.amplitudes) * rng.uniform(*self.disturbance_amplitude_scale, n)
-                    ),
-                    frequencies=tuple(
-                        np.asarray(axis.frequencies) * rng.uniform(*self.disturbance_frequency_scale, n)
-                    ),
+                    amplitudes=tuple(np.asarray(axis.amplitudes) * rng.uniform(*self.disturbance_amplitude_scale, n)),
+                    frequencies=tuple(np.asarray(axis.frequencies) * rng.uniform(*self.disturbance_frequency_scale, n)),
                     phases=tuple(rng.uniform(0.0, 2.0 * math.pi, n)),
                 )
             )

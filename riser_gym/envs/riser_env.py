@@ -103,9 +103,7 @@ class RiserVesselEnv(gym.Env):
 
     def __init__(self, render_mode: str | None = None, **task_kwargs: Any) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}"
-            )
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         if "max_episode_steps" in task_kwargs:
             raise ValueError("max_episode_steps belongs to gym.make (TimeLimit), not to RiserVesselEnv")
         self.render_mode = render_mode

@@ -164,9 +164,7 @@ class RiserTask:
         # Born with the stiffest plant of the ranges, so that the time step the simulator picks
         # is stable for every draw; each reset then installs its episode's plant.
         born = (
-            config.randomization.stiffest(self.nominal_params)
-            if config.domain_randomization
-            else self.nominal_params
+            config.randomization.stiffest(self.nominal_params) if config.domain_randomization else self.nominal_params
         )
         self.sim = RiserSimulator(
             born,
@@ -262,9 +260,7 @@ class RiserTask:
                 for e in ids
             ]
             self.sim.set_params([d.params for d in draws], ids)
-            self.sim.set_disturbances(
-                [d.vessel_disturbance for d in draws], [d.distributed_load for d in draws], ids
-            )
+            self.sim.set_disturbances([d.vessel_disturbance for d in draws], [d.distributed_load for d in draws], ids)
             displacement = np.stack([d.displacement for d in draws])
         if options.get("displacement") is not None:
             displacement = options["displacement"]
