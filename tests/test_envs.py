@@ -158,16 +158,25 @@ def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs):
         assert ends[0] > 0  # and terminations too
 
 
-def test_vector_env_partial_reset():
-    env = RiserVesselVectorEnv(num_envs=3, domain_randomization=True)
-    obs, _ = env.reset(seed=0)
+def test_vector_env_partial_reset_matches_sync_vector_env():
+    native = gym.make_vec("RiserVessel3DRandom-v0", num_envs=3)
+    sync = gym.make_vec("RiserVessel3DRandom-v0", num_envs=3, vectorization_mode="sync")
+    obs, _ = native.reset(seed=0)
+    np.testing.assert_array_equal(obs, sync.reset(seed=0)[0])
     for actions in _actions(0, 3, (3, 3)):
-        moved, *_ = env.step(actions)
+        moved, *_ = native.step(actions)
+        sync.step(actions)
     mask = np.array([False, True, False])
-    again, info = env.reset(seed=0, options={"reset_mask": mask})
+    again, info = native.reset(seed=0, options={"reset_mask": mask})
+    again_sync, info_sync = sync.reset(seed=0, options={"reset_mask": mask.copy()})
+    np.testing.assert_array_equal(again, again_sync)
     np.testing.assert_array_equal(again[1], obs[1])  # env 1 restarted with seed 0 + 1
-    np.testing.assert_array_equal(info["_time"], mask)
-    assert env.task.elapsed_steps.tolist() == [3, 0, 3]
+    np.testing.assert_array_equal(again[[0, 2]], moved[[0, 2]])  # the others keep their observation
+    np.testing.assert_array_equal(info["_time"], info_sync["_time"])
+    assert native.task.elapsed_steps.tolist() == [3, 0, 3]
+    for actions in _actions(1, 3, (3, 3)):
+        for a, b in zip(native.step(actions)[:4], sync.step(actions)[:4], strict=True):
+            np.testing.assert_array_equal(a, b)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -78,10 +78,12 @@ class RiserVesselVectorEnv(VectorEnv):
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._all_envs = np.arange(self.num_envs)
         self._mask = np.ones(self.num_envs, dtype=bool)
+        self._observation = np.zeros(self.observation_space.shape, dtype=np.float32)
         self._renderer = None
 
     def reset(self, *, seed=None, options: dict | None = None):
-        """Reset every env, or those of ``options["reset_mask"]``; ``seed`` as in SyncVectorEnv."""
+        """Reset every env, or those of ``options["reset_mask"]`` (the others keep their last
+        observation, as in ``SyncVectorEnv``); ``seed`` as in ``SyncVectorEnv``."""
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
         if mask is None:
@@ -100,10 +102,11 @@ class RiserVesselVectorEnv(VectorEnv):
         obs, info = self.task.reset(ids, self._generators, options)
         self._autoreset[ids] = False
         if mask is None:
-            return obs, self._masked(info, self._mask)
-        observation = np.zeros((self.num_envs, obs.shape[1]), dtype=np.float32)
-        observation[ids] = obs
-        return observation, self._masked(_scatter(info, ids, self.num_envs), mask)
+            self._observation = obs
+            return obs.copy(), self._masked(info, self._mask)
+        self._observation = self._observation.copy()
+        self._observation[ids] = obs
+        return self._observation.copy(), self._masked(_scatter(info, ids, self.num_envs), mask)
 
     def step(self, actions):
         skip = self._autoreset if self._autoreset.any() else None
@@ -115,7 +118,8 @@ class RiserVesselVectorEnv(VectorEnv):
             for key in INFO_KEYS:
                 info[key][ids] = reset_info[key]
         self._autoreset = terminated | truncated
-        return obs, reward, terminated, truncated, self._masked(info, self._mask)
+        self._observation = obs
+        return obs.copy(), reward, terminated, truncated, self._masked(info, self._mask)
 
     @staticmethod
     def _masked(info: dict, mask: np.ndarray) -> dict:
