@@ -1,0 +1,108 @@
+"""Default hyperparameters of every algorithm, in one readable place.
+
+Each algorithm has a frozen dataclass of the SB3 constructor arguments we set; anything
+not listed is SB3's default. ``train.py --hp key=value`` overrides any field. The values
+were chosen for this 2-core machine: small MLPs, short rollouts, a modest replay buffer.
+Per-task changes live in ``TASK_OVERRIDES``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from dataclasses import dataclass
+
+__all__ = ["ALGORITHMS", "TASK_OVERRIDES", "default_hyperparameters", "parse_overrides"]
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    learning_rate: float = 3e-4
+    n_steps: int = 256  # per env: 8 envs x 256 = 2048 transitions per update
+    batch_size: int = 256
+    n_epochs: int = 10
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+    log_std_init: float = -1.0  # a quiet start: residual corrections begin small
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+@dataclass(frozen=True)
+class SACConfig:
+    learning_rate: float = 3e-4
+    buffer_size: int = 200_000
+    learning_starts: int = 2_000
+    batch_size: int = 256
+    tau: float = 0.005
+    gamma: float = 0.99
+    train_freq: int = 1
+    gradient_steps: int = 2  # per vector step (8 transitions)
+    ent_coef: str = "auto"
+    log_std_init: float = -3.0
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+@dataclass(frozen=True)
+class TD3Config:
+    learning_rate: float = 1e-3
+    buffer_size: int = 200_000
+    learning_starts: int = 2_000
+    batch_size: int = 256
+    tau: float = 0.005
+    gamma: float = 0.99
+    train_freq: int = 1
+    gradient_steps: int = 2
+    action_noise_std: float = 0.1  # Gaussian exploration noise, in action units
+    net_arch: tuple[int, ...] = (64, 64)
+
+
+ALGORITHMS = {"ppo": PPOConfig, "sac": SACConfig, "td3": TD3Config}
+
+#: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
+TASK_OVERRIDES: dict[str, dict[str, dict]] = {
+    "RiserVessel3DRandom-v0": {"ppo": {"ent_coef": 0.001}},
+}
+
+
+def default_hyperparameters(algo: str, env_id: str) -> dict:
+    """The defaults of ``algo`` on ``env_id`` as a plain (JSON-safe) dict."""
+    if algo not in ALGORITHMS:
+        raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
+    values = dataclasses.asdict(ALGORITHMS[algo]())
+    values.update(TASK_OVERRIDES.get(env_id, {}).get(algo, {}))
+    values["net_arch"] = list(values["net_arch"])
+    return values
+
+
+def parse_overrides(algo: str, items: list[str]) -> dict:
+    """``["key=value", ...]`` to typed values, checked against ``algo``'s fields."""
+    fields = {f.name: f for f in dataclasses.fields(ALGORITHMS[algo])}
+    out = {}
+    for item in items:
+        key, sep, raw = item.partition("=")
+        if not sep or key not in fields:
+            raise ValueError(
+                f"--hp expects key=value with key one of {sorted(fields)} for {algo}, got {item!r}"
+            )
+        default = getattr(ALGORITHMS[algo](), key)
+        try:
+            if isinstance(default, tuple):
+                value = (
+                    [int(v) for v in json.loads(raw)]
+                    if raw.startswith("[")
+                    else [int(v) for v in raw.split(",")]
+                )
+            elif isinstance(default, bool):
+                value = raw.lower() in ("1", "true", "yes")
+            elif isinstance(default, int):
+                value = int(raw)
+            elif isinstance(default, float):
+                value = float(raw)
+            else:
+                value = raw
+        except ValueError:
+            raise ValueError(f"--hp {key} expects a {type(default).__name__}, got {raw!r}") from None
+        out[key] = value
+    return out

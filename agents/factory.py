@@ -1,0 +1,118 @@
+"""Build the training/evaluation env stack, the SB3 models, and load any policy by name."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3 import PPO, SAC, TD3
+from stable_baselines3.common.noise import NormalActionNoise
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack
+
+from agents.config import ALGORITHMS
+from agents.residual import ResidualVecEnv
+from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
+from baselines.classical import PDController, ZeroController
+
+__all__ = ["ALGORITHM_CLASSES", "POLICY_NAMES", "check_env_id", "load_policy", "make_model", "make_vec_env"]
+
+ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
+#: The model-based baselines by name.
+POLICY_NAMES = {
+    "zero": ZeroController,
+    "pd": PDController,
+    "sgn": SgnAdaptiveController,
+    "adaptive": AdaptiveRobustController,
+}
+
+
+def check_env_id(env_id: str) -> None:
+    """A clear error for an env id that is not a registered riser task."""
+    import riser_gym  # noqa: F401  (registers the ids)
+
+    known = sorted(k for k in gym.registry if k.startswith("RiserVessel"))
+    if env_id not in known:
+        raise ValueError(f"env must be one of {known}, got {env_id!r}")
+
+
+def make_vec_env(
+    env_id: str,
+    n_envs: int,
+    env_kwargs: dict | None = None,
+    residual: bool = False,
+    alpha: float = 0.2,
+    history: int = 1,
+) -> VecEnv:
+    """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
+    optionally the residual wrapper on top of the adaptive law, optionally a stack of the
+    last ``history`` observations (boundary-only sensing makes the task partially observed)."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    check_env_id(env_id)
+    if isinstance(history, bool) or not isinstance(history, int) or history < 1:
+        raise ValueError(f"history must be an integer >= 1, got {history!r}")
+    venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, **(env_kwargs or {}))
+    if residual:
+        venv = ResidualVecEnv(venv, alpha=alpha)
+    if history > 1:
+        venv = VecFrameStack(venv, n_stack=history)
+    return venv
+
+
+def make_model(algo: str, venv: VecEnv, hyperparameters: dict, seed: int, tensorboard_log: str | None):
+    """An SB3 model of ``algo`` with ``hyperparameters`` (see :mod:`agents.config`)."""
+    if algo not in ALGORITHMS:
+        raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
+    hp = dict(hyperparameters)
+    policy_kwargs = {"net_arch": list(hp.pop("net_arch"))}
+    if "log_std_init" in hp:
+        policy_kwargs["log_std_init"] = hp.pop("log_std_init")
+    if algo == "td3":
+        sigma = hp.pop("action_noise_std")
+        n_actions = venv.action_space.shape[0]
+        hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
+    return ALGORITHM_CLASSES[algo](
+        "MlpPolicy", venv, policy_kwargs=policy_kwargs, seed=seed, tensorboard_log=tensorboard_log,
+        device="cpu", verbose=0, **hp,
+    )  # fmt: skip
+
+
+def read_run_config(run_dir: str | Path) -> dict:
+    path = Path(run_dir) / "config.json"
+    if not path.is_file():
+        raise ValueError(f"{run_dir} is not a training run directory (no config.json)")
+    return json.loads(path.read_text())
+
+
+def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = None):
+    """``(policy, venv)`` for a baseline name (``zero, pd, sgn, adaptive``) or a run directory
+    of ``train.py`` (its best model if it kept one, else its final model), with the env stack
+    the policy expects."""
+    if name in POLICY_NAMES:
+        venv = make_vec_env(env_id, n_envs, env_kwargs)
+        return POLICY_NAMES[name].from_env(venv), venv
+    run_dir = Path(name)
+    if not run_dir.is_dir():
+        raise ValueError(
+            f"policy must be one of {sorted(POLICY_NAMES)} or a train.py run directory, got {name!r}"
+        )
+    config = read_run_config(run_dir)
+    model_path = next(
+        (run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None
+    )
+    if model_path is None:
+        raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
+    merged_kwargs = dict(config.get("env_kwargs") or {})
+    merged_kwargs.update(env_kwargs or {})
+    venv = make_vec_env(
+        env_id,
+        n_envs,
+        merged_kwargs,
+        residual=config["residual"],
+        alpha=config["alpha"],
+        history=config["history"],
+    )
+    model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
+    return model, venv

@@ -1,0 +1,193 @@
+"""Score policies on the same seeded episodes, against the paper's adaptive law.
+
+    python evaluate.py --env RiserVessel3D-v0 --policies zero pd sgn adaptive runs/<name> \
+        --episodes 10 --seed 1000 --out results/eval
+
+Each policy (a baseline name, or a ``train.py`` run directory) runs ``--episodes`` episodes
+seeded ``seed, seed + 1, ...`` in one batched env. Prints a table of means with 95%
+confidence intervals and each policy's score relative to the adaptive law (paired on the
+same seeds); writes ``episodes.csv``, ``summary.json``, ``summary.md`` and the plots
+``scores.png`` (score bars) and ``traces.png`` (top displacement and forces, first episode).
+Metrics are defined in :mod:`agents.evaluation`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+REFERENCE = "adaptive"
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id")
+    parser.add_argument(
+        "--policies",
+        nargs="+",
+        default=["zero", "pd", "sgn", "adaptive"],
+        help="baseline names (zero, pd, sgn, adaptive) and/or train.py run directories",
+    )
+    parser.add_argument("--episodes", type=int, default=10, help="episodes per policy (default: 10)")
+    parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode (default: 1000)")
+    parser.add_argument("--out", default="runs/eval", help="output directory (default: runs/eval)")
+    parser.add_argument(
+        "--trace", nargs="*", default=None, help="policies whose time traces are plotted (default: all)"
+    )
+    parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
+    parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    return parser.parse_args(argv)
+
+
+def _fail(message: str) -> None:
+    print(f"evaluate.py: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def _label(name: str) -> str:
+    return Path(name).name if Path(name).is_dir() else name
+
+
+def evaluate(args: argparse.Namespace) -> dict:
+    from agents.evaluation import METRICS, run_episodes, summarize
+    from agents.factory import POLICY_NAMES, check_env_id, load_policy, read_run_config
+
+    # every check before any work
+    try:
+        check_env_id(args.env)
+        env_kwargs = json.loads(args.env_kwargs)
+    except ValueError as error:
+        _fail(str(error))
+    if args.episodes < 2:
+        _fail(f"--episodes must be >= 2 (for a confidence interval), got {args.episodes}")
+    for name in args.policies:
+        if name not in POLICY_NAMES:
+            try:
+                read_run_config(name)
+            except ValueError as error:
+                _fail(f"policy {name!r}: must be one of {sorted(POLICY_NAMES)} or a run directory ({error})")
+    names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    results, traces, walls = {}, {}, {}
+    for name in names:
+        start = time.perf_counter()
+        policy, venv = load_policy(name, args.env, args.episodes, env_kwargs)
+        metrics, trace = run_episodes(policy, venv, args.seed)
+        venv.close()
+        walls[name] = time.perf_counter() - start
+        results[name], traces[name] = metrics, trace
+
+    reference = results[REFERENCE]["score"]
+    summary = {"env": args.env, "episodes": args.episodes, "seeds": [args.seed, args.seed + args.episodes - 1],
+               "env_kwargs": env_kwargs, "policies": {}}  # fmt: skip
+    for name in names:
+        entry = {metric: summarize(results[name][metric]) for metric in METRICS}
+        entry["relative_score"] = summarize(results[name]["score"] / reference - 1.0)
+        entry["wall_s"] = walls[name]
+        summary["policies"][_label(name)] = entry
+
+    with open(out / "episodes.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["policy", "seed", *METRICS])
+        for name in names:
+            for k in range(args.episodes):
+                writer.writerow(
+                    [_label(name), args.seed + k, *(f"{results[name][m][k]:.8g}" for m in METRICS)]
+                )
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    table = markdown_table(summary)
+    (out / "summary.md").write_text(table + "\n")
+    print(table)
+    if not args.no_plots:
+        plot(summary, {_label(n): traces[n] for n in names if args.trace is None or n in args.trace}, out)
+    print(
+        f"\nwrote {out}/episodes.csv, summary.json, summary.md"
+        + ("" if args.no_plots else ", scores.png, traces.png")
+    )
+    return summary
+
+
+def _fmt(stat: dict, scale: float = 1.0, digits: int = 3) -> str:
+    mean, half = stat["mean"] * scale, stat["ci95"] * scale
+    if math.isnan(half):
+        return f"{mean:.{digits}g}"
+    return f"{mean:.{digits}g} ± {half:.2g}"
+
+
+def markdown_table(summary: dict) -> str:
+    header = ("| policy | score (lower is better) | vs adaptive | RMS disp. [m] | max disp. [m] | max top angle [deg] "
+              "| control energy [N²s] | chattering [N/s] | diverged |")  # fmt: skip
+    lines = [
+        f"Env `{summary['env']}`, {summary['episodes']} episodes, seeds {summary['seeds'][0]}-{summary['seeds'][1]}; "
+        "mean ± 95% CI half-width.",
+        "",
+        header,
+        "|" + "---|" * 9,
+    ]
+    for name, e in summary["policies"].items():
+        rel = e["relative_score"]
+        rel_text = (
+            f"{100 * rel['mean']:+.1f}% ± {100 * rel['ci95']:.1f}%" if name != REFERENCE else "reference"
+        )
+        lines.append(
+            f"| {name} | {_fmt(e['score'])} | {rel_text} | {_fmt(e['rms_displacement'])} | "
+            f"{_fmt(e['max_displacement'])} | {_fmt(e['max_top_angle'])} | {_fmt(e['control_energy'])} | "
+            f"{_fmt(e['chattering'])} | {int(round(e['diverged']['mean'] * e['diverged']['n']))} |"
+        )
+    return "\n".join(lines)
+
+
+def plot(summary: dict, traces: dict, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(summary["policies"])
+    means = [summary["policies"][n]["score"]["mean"] for n in names]
+    errors = [summary["policies"][n]["score"]["ci95"] for n in names]
+    fig, ax = plt.subplots(figsize=(1.2 * len(names) + 3, 3.5), dpi=100)
+    ax.bar(
+        names,
+        means,
+        yerr=errors,
+        capsize=4,
+        color=["tab:orange" if n == REFERENCE else "tab:blue" for n in names],
+    )
+    ax.set_ylabel("episode cost (lower is better)")
+    ax.set_title(f"{summary['env']}: {summary['episodes']} episodes, 95% CI")
+    ax.tick_params(axis="x", rotation=20)
+    fig.tight_layout()
+    fig.savefig(out / "scores.png")
+    plt.close(fig)
+
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6), dpi=100, sharex=True)
+    for name, trace in traces.items():
+        for axis in range(3):
+            axes[0, axis].plot(trace.time, trace.top_displacement[:, axis], label=name, lw=1)
+            axes[1, axis].plot(trace.time, trace.force[:, axis] / 1e6, label=name, lw=1)
+    for axis, letter in enumerate("pqr"):
+        axes[0, axis].set_title(f"top displacement {letter}(l, t) [m]")
+        axes[1, axis].set_title(f"force {'uvw'[axis]} [MN]")
+        axes[1, axis].set_xlabel("t [s]")
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "traces.png")
+    plt.close(fig)
+
+
+def main(argv=None) -> None:
+    evaluate(parse_args(argv))
+
+
+if __name__ == "__main__":
+    main()

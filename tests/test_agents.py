@@ -1,0 +1,172 @@
+"""Agents: the residual wrapper, train.py (save, reload, resume), evaluate.py, CLI errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import evaluate
+import train
+from agents.factory import ALGORITHM_CLASSES, make_vec_env
+from agents.residual import ResidualVecEnv
+from baselines.adaptive import AdaptiveRobustController
+
+ENV = "RiserVessel3D-v0"
+SHORT = {"max_episode_steps": 30}  # short episodes: the rollouts below cross autoresets
+
+
+def _rollout(venv, act, steps: int):
+    obs = venv.reset()
+    observations, rewards, dones_log = [obs], [], []
+    episode_start = np.ones(venv.num_envs, dtype=bool)
+    for _ in range(steps):
+        actions = act(obs, episode_start)
+        obs, rewards_k, dones, _ = venv.step(actions)
+        observations.append(obs)
+        rewards.append(rewards_k)
+        dones_log.append(dones)
+        episode_start = dones
+    return np.array(observations), np.array(rewards), np.array(dones_log)
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.3])
+def test_residual_with_zero_correction_reproduces_the_adaptive_law(alpha):
+    n, steps = 3, 75
+    plain = make_vec_env(ENV, n, SHORT)
+    plain.seed(7)
+    law = AdaptiveRobustController.from_env(plain)
+    obs_a, rew_a, done_a = _rollout(plain, lambda o, s: law.predict(o, episode_start=s)[0], steps)
+
+    wrapped = ResidualVecEnv(make_vec_env(ENV, n, SHORT), alpha=alpha)
+    wrapped.seed(7)
+    # alpha = 0 with a random policy, or any alpha with a zero policy: both are the base law
+    rng = np.random.default_rng(0)
+    policy = (lambda o, s: rng.uniform(-1, 1, (n, 3))) if alpha == 0.0 else (lambda o, s: np.zeros((n, 3)))
+    obs_r, rew_r, done_r = _rollout(wrapped, policy, steps)
+
+    assert done_a.sum() >= n * 2  # the rollout crossed autoresets
+    np.testing.assert_array_equal(done_r, done_a)
+    np.testing.assert_array_equal(obs_r[..., :12], obs_a)
+    np.testing.assert_array_equal(rew_r, rew_a)
+    assert np.abs(obs_r[..., 12:]).max() > 1e-3  # the base action is observed, and not trivially zero
+
+
+def test_residual_correction_changes_the_force_by_alpha_limits():
+    wrapped = ResidualVecEnv(make_vec_env(ENV, 2, SHORT), alpha=0.25)
+    obs = wrapped.reset()
+    base = obs[:, 12:].astype(np.float64)
+    correction = np.array([[0.4, -0.2, 0.1], [-1.0, 1.0, 0.0]])
+    _, _, _, infos = wrapped.step(correction)
+    limits = np.asarray(wrapped.get_attr("config")[0].force_limits)
+    for i in range(2):
+        expected = np.clip(base[i] + 0.25 * correction[i], -1, 1) * limits
+        np.testing.assert_allclose(infos[i]["force"], expected, rtol=1e-6)
+    with pytest.raises(ValueError, match="alpha"):
+        ResidualVecEnv(make_vec_env(ENV, 1), alpha=1.5)
+    with pytest.raises(ValueError, match="finite"):
+        wrapped.step(np.full((2, 3), np.nan))
+
+
+def _train(tmp_path, algo: str, *extra: str):
+    hp = {
+        "ppo": ["n_steps=64", "batch_size=64", "n_epochs=2"],
+        "sac": ["learning_starts=64", "batch_size=64"],
+        "td3": ["learning_starts=64", "batch_size=64"],
+    }[algo]
+    out = tmp_path / algo
+    args = ["--algo", algo, "--timesteps", "256", "--n-envs", "2", "--out", str(out), "--eval-freq", "128",
+            "--eval-episodes", "2", "--checkpoint-freq", "128", "--no-progress",
+            "--env-kwargs", json.dumps(SHORT), "--hp", *hp, *extra]  # fmt: skip
+    train.main(args)
+    return out
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_training_saves_and_reloads(tmp_path, algo):
+    out = _train(tmp_path, algo)
+    config = json.loads((out / "config.json").read_text())
+    assert config["algo"] == algo and config["versions"]["riser_gym"]
+    assert (out / "final_model.zip").is_file() and (out / "best_model.zip").is_file()
+    assert list((out / "checkpoints").glob("rl_model_*_steps.zip"))
+    assert list((out / "tb").iterdir())  # TensorBoard events
+    evaluations = json.loads((out / "evaluations.json").read_text())
+    assert [e["timesteps"] for e in evaluations][0] >= 128
+    model = ALGORITHM_CLASSES[algo].load(out / "final_model.zip", device="cpu")
+    assert model.num_timesteps >= 256
+    venv = make_vec_env(ENV, 2, SHORT, residual=True)
+    actions, _ = model.predict(venv.reset(), deterministic=True)
+    assert actions.shape == (2, 3) and np.all(np.abs(actions) <= 1)
+
+
+def test_resume_continues_the_step_count(tmp_path):
+    out = _train(tmp_path, "sac")
+    # the same run, as if it had been asked for 512 steps and interrupted after 256
+    config = json.loads((out / "config.json").read_text())
+    config["timesteps"] = 512
+    (out / "config.json").write_text(json.dumps(config))
+    (out / "final_model.zip").unlink()
+    train.main(["--resume", str(out), "--no-progress"])
+    model = ALGORITHM_CLASSES["sac"].load(out / "final_model.zip", device="cpu")
+    assert model.num_timesteps == 512
+    steps = sorted(int(p.stem.split("_")[2]) for p in (out / "checkpoints").glob("rl_model_*_steps.zip"))
+    assert steps[-1] == 512 and 256 in steps
+
+
+def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
+    run = _train(tmp_path, "ppo")
+    out = tmp_path / "eval"
+    evaluate.main(["--policies", "zero", "pd", "sgn", str(run), "--episodes", "2", "--seed", "1000",
+                   "--out", str(out), "--env-kwargs", json.dumps(SHORT)])  # fmt: skip
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["policies"]) == {"zero", "pd", "sgn", "adaptive", run.name}
+    assert summary["policies"]["adaptive"]["relative_score"]["mean"] == 0.0
+    for entry in summary["policies"].values():
+        assert np.isfinite(entry["score"]["mean"]) and entry["score"]["mean"] > 0
+        assert entry["length"]["mean"] == SHORT["max_episode_steps"]
+    assert summary["policies"]["zero"]["control_energy"]["mean"] == 0.0
+    assert (
+        summary["policies"]["sgn"]["chattering"]["mean"]
+        > summary["policies"]["adaptive"]["chattering"]["mean"]
+    )
+    rows = (out / "episodes.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 5 * 2
+    assert (out / "scores.png").stat().st_size > 0 and (out / "traces.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--algo", "dqn"], "invalid choice"),
+        (["--env", "CartPole-v1"], "env must be one of"),
+        (["--timesteps", "0"], "--timesteps"),
+        (["--hp", "learning_rat=1"], "--hp expects key=value"),
+        (["--hp", "batch_size=big"], "expects a int"),
+        (["--alpha", "2"], "--alpha"),
+        (["--env-kwargs", "[1]"], "JSON object"),
+        (["--resume", "/nonexistent"], "not a training run directory"),
+    ],
+)
+def test_bad_train_flags_fail_fast(argv, message, capsys, tmp_path):
+    with pytest.raises(SystemExit) as exit_info:
+        train.main([*argv, "--out", str(tmp_path / "never")])
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "never").exists()  # no work started
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--policies", "nosuch"], "policy 'nosuch'"),
+        (["--env", "Nope-v0"], "env must be one of"),
+        (["--episodes", "1"], "--episodes"),
+    ],
+)
+def test_bad_evaluate_flags_fail_fast(argv, message, capsys, tmp_path):
+    with pytest.raises(SystemExit) as exit_info:
+        evaluate.main([*argv, "--out", str(tmp_path / "never")])
+    assert exit_info.value.code == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "never").exists()
