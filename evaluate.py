@@ -25,9 +25,7 @@ REFERENCE = "adaptive"
 
 
 def parse_args(argv=None) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id")
     parser.add_argument(
         "--policies",
@@ -100,9 +98,7 @@ def evaluate(args: argparse.Namespace) -> dict:
         writer.writerow(["policy", "seed", *METRICS])
         for name in names:
             for k in range(args.episodes):
-                writer.writerow(
-                    [_label(name), args.seed + k, *(f"{results[name][m][k]:.8g}" for m in METRICS)]
-                )
+                writer.writerow([_label(name), args.seed + k, *(f"{results[name][m][k]:.8g}" for m in METRICS)])
     (out / "summary.json").write_text(json.dumps(summary, indent=1))
     table = markdown_table(summary)
     (out / "summary.md").write_text(table + "\n")
@@ -110,8 +106,7 @@ def evaluate(args: argparse.Namespace) -> dict:
     if not args.no_plots:
         plot(summary, {_label(n): traces[n] for n in names if args.trace is None or n in args.trace}, out)
     print(
-        f"\nwrote {out}/episodes.csv, summary.json, summary.md"
-        + ("" if args.no_plots else ", scores.png, traces.png")
+        f"\nwrote {out}/episodes.csv, summary.json, summary.md" + ("" if args.no_plots else ", scores.png, traces.png")
     )
     return summary
 
@@ -135,9 +130,7 @@ def markdown_table(summary: dict) -> str:
     ]
     for name, e in summary["policies"].items():
         rel = e["relative_score"]
-        rel_text = (
-            f"{100 * rel['mean']:+.1f}% ± {100 * rel['ci95']:.1f}%" if name != REFERENCE else "reference"
-        )
+        rel_text = f"{100 * rel['mean']:+.1f}% ± {100 * rel['ci95']:.1f}%" if name != REFERENCE else "reference"
         lines.append(
             f"| {name} | {_fmt(e['score'])} | {rel_text} | {_fmt(e['rms_displacement'])} | "
             f"{_fmt(e['max_displacement'])} | {_fmt(e['max_top_angle'])} | {_fmt(e['control_energy'])} | "

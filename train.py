@@ -28,15 +28,9 @@ DEFAULT_EVAL_SEED = 10_000  # evaluation seeds seed..seed+k never overlap traini
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     from agents.config import ALGORITHMS
 
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument(
-        "--algo", default="sac", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: sac)"
-    )
-    parser.add_argument(
-        "--env", default="RiserVessel3D-v0", help="registered task id (default: RiserVessel3D-v0)"
-    )
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algo", default="sac", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: sac)")
+    parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id (default: RiserVessel3D-v0)")
     parser.add_argument(
         "--residual",
         action=argparse.BooleanOptionalAction,
@@ -49,19 +43,13 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=0.2,
         help="residual size, a fraction of the force limits, in [0, 1] (default: 0.2)",
     )
-    parser.add_argument(
-        "--history", type=int, default=1, help="observations stacked for the agent (default: 1)"
-    )
+    parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=20_000, help="total env steps (default: 20000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
     parser.add_argument("--n-envs", type=int, default=8, help="parallel envs in the batch (default: 8)")
-    parser.add_argument(
-        "--out", default=None, help="run directory (default: runs/<algo>[-residual]-<env>-s<seed>)"
-    )
+    parser.add_argument("--out", default=None, help="run directory (default: runs/<algo>[-residual]-<env>-s<seed>)")
     parser.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue the run in RUN_DIR")
-    parser.add_argument(
-        "--eval-freq", type=int, default=10_000, help="env steps between evaluations (default: 10000)"
-    )
+    parser.add_argument("--eval-freq", type=int, default=10_000, help="env steps between evaluations (default: 10000)")
     parser.add_argument("--eval-episodes", type=int, default=4, help="episodes per evaluation (default: 4)")
     parser.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="first evaluation seed")
     parser.add_argument("--checkpoint-freq", type=int, default=10_000, help="env steps between checkpoints")
@@ -224,9 +212,7 @@ def train(config: dict, resume: bool = False) -> Path:
     else:
         if resume:
             print(f"no checkpoint in {run_dir}: starting from scratch")
-        model = make_model(
-            config["algo"], venv, config["hyperparameters"], config["seed"], str(run_dir / "tb")
-        )
+        model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(run_dir / "tb"))
         config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
         (run_dir / "config.json").write_text(json.dumps(config, indent=1))
     remaining = config["timesteps"] - model.num_timesteps

@@ -83,17 +83,11 @@ def parse_overrides(algo: str, items: list[str]) -> dict:
     for item in items:
         key, sep, raw = item.partition("=")
         if not sep or key not in fields:
-            raise ValueError(
-                f"--hp expects key=value with key one of {sorted(fields)} for {algo}, got {item!r}"
-            )
+            raise ValueError(f"--hp expects key=value with key one of {sorted(fields)} for {algo}, got {item!r}")
         default = getattr(ALGORITHMS[algo](), key)
         try:
             if isinstance(default, tuple):
-                value = (
-                    [int(v) for v in json.loads(raw)]
-                    if raw.startswith("[")
-                    else [int(v) for v in raw.split(",")]
-                )
+                value = [int(v) for v in json.loads(raw)] if raw.startswith("[") else [int(v) for v in raw.split(",")]
             elif isinstance(default, bool):
                 value = raw.lower() in ("1", "true", "yes")
             elif isinstance(default, int):

@@ -60,9 +60,7 @@ class EpisodeTraces:
     force: np.ndarray  # (K, 3) [N]
 
 
-def run_episodes(
-    policy, venv, seed: int, trace_env: int | None = 0
-) -> tuple[dict[str, np.ndarray], EpisodeTraces]:
+def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[dict[str, np.ndarray], EpisodeTraces]:
     """Run each env of ``venv`` (an SB3 VecEnv of a riser task) for one episode under
     ``policy`` and return per-episode metrics ``{name: (num_envs,)}`` and env ``trace_env``'s traces.
 
@@ -90,9 +88,7 @@ def run_episodes(
             ms = float(info["mean_square_displacement"])
             if math.isfinite(ms):
                 sum_ms[i] += ms
-            totals["max_displacement"][i] = max(
-                totals["max_displacement"][i], float(info["max_displacement"])
-            )
+            totals["max_displacement"][i] = max(totals["max_displacement"][i], float(info["max_displacement"]))
             slope = np.asarray(info["top_slope"], dtype=float)
             angle = math.degrees(math.atan(math.hypot(slope[0], slope[1])))
             totals["max_top_angle"][i] = max(totals["max_top_angle"][i], angle)
@@ -111,9 +107,7 @@ def run_episodes(
     duration = totals["length"] * control_dt
     totals["rms_displacement"] = np.sqrt(sum_ms / totals["length"])
     totals["chattering"] = totals["chattering"] / duration
-    traces = EpisodeTraces(
-        np.array(trace_t), np.array(trace_top).reshape(-1, 3), np.array(trace_force).reshape(-1, 3)
-    )
+    traces = EpisodeTraces(np.array(trace_t), np.array(trace_top).reshape(-1, 3), np.array(trace_force).reshape(-1, 3))
     return totals, traces
 
 

@@ -95,13 +95,9 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
         return POLICY_NAMES[name].from_env(venv), venv
     run_dir = Path(name)
     if not run_dir.is_dir():
-        raise ValueError(
-            f"policy must be one of {sorted(POLICY_NAMES)} or a train.py run directory, got {name!r}"
-        )
+        raise ValueError(f"policy must be one of {sorted(POLICY_NAMES)} or a train.py run directory, got {name!r}")
     config = read_run_config(run_dir)
-    model_path = next(
-        (run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None
-    )
+    model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
     if model_path is None:
         raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     merged_kwargs = dict(config.get("env_kwargs") or {})

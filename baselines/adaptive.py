@@ -108,9 +108,7 @@ class AdaptiveGains:
         for name in self._NON_NEGATIVE:
             object.__setattr__(self, name, check_non_negative("AdaptiveGains", name, getattr(self, name)))
         if self.mass_max <= self.mass_min:
-            raise ValueError(
-                f"AdaptiveGains.mass_max must be > mass_min, got [{self.mass_min}, {self.mass_max}]"
-            )
+            raise ValueError(f"AdaptiveGains.mass_max must be > mass_min, got [{self.mass_min}, {self.mass_max}]")
         if not self.mass_min <= self.mass_initial <= self.mass_max:
             raise ValueError(
                 f"AdaptiveGains.mass_initial must lie in [mass_min, mass_max] = "
@@ -186,12 +184,8 @@ class AdaptiveRobustController(BoundaryPolicy):
         g = self.gains
         z = m["velocity"] + g.kl * m["slope"]
         m_hat = self._state["mass_estimate"]
-        force = (
-            -m_hat[:, None] * g.kl * m["slope_rate"] - self._robust_term(z) - 2.0 * g.kappa * m["velocity"]
-        )
-        mass_rate = project(
-            g.gamma_mass * g.kl * np.sum(m["slope_rate"] * z, axis=1), m_hat, g.mass_min, g.mass_max
-        )
+        force = -m_hat[:, None] * g.kl * m["slope_rate"] - self._robust_term(z) - 2.0 * g.kappa * m["velocity"]
+        mass_rate = project(g.gamma_mass * g.kl * np.sum(m["slope_rate"] * z, axis=1), m_hat, g.mass_min, g.mass_max)
         m_hat += dt * (mass_rate - g.mu_1 * m_hat)
         np.clip(m_hat, g.mass_min, g.mass_max, out=m_hat)
         self._advance_disturbance_bound(z, dt)
@@ -223,10 +217,7 @@ class SgnAdaptiveController(AdaptiveRobustController):
         if len(bounds) != 3:
             raise ValueError(f"disturbance_bounds must have 3 entries (D_p, D_q, D_r), got {bounds!r}")
         self.disturbance_bounds = np.array(
-            [
-                check_non_negative("SgnAdaptiveController", f"disturbance_bounds[{i}]", b)
-                for i, b in enumerate(bounds)
-            ]
+            [check_non_negative("SgnAdaptiveController", f"disturbance_bounds[{i}]", b) for i, b in enumerate(bounds)]
         )
 
     def _initial_state(self, n: int) -> dict[str, np.ndarray]:

@@ -175,8 +175,7 @@ class BoundaryPolicy:
         obs = np.asarray(observation, dtype=float)
         if obs.ndim not in (1, 2) or obs.shape[-1] != OBSERVATION_SIZE:
             raise ValueError(
-                f"observation must have shape ({OBSERVATION_SIZE},) or (n, {OBSERVATION_SIZE}), "
-                f"got {obs.shape}"
+                f"observation must have shape ({OBSERVATION_SIZE},) or (n, {OBSERVATION_SIZE}), got {obs.shape}"
             )
         if not np.all(np.isfinite(obs)):
             raise ValueError("observation must be finite (got NaN or inf)")

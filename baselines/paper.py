@@ -54,9 +54,7 @@ def chattering_window(result: dict, length: float = ZOOM) -> float:
 
 
 def _controller(name: str):
-    return {"none": ZeroController, "proposed": AdaptiveRobustController, "sgn": SgnAdaptiveController}[
-        name
-    ]()
+    return {"none": ZeroController, "proposed": AdaptiveRobustController, "sgn": SgnAdaptiveController}[name]()
 
 
 def metrics(result: dict, horizon: float, window: float = WINDOW) -> dict:
@@ -88,9 +86,7 @@ def run_study(horizon: float = 100.0, exact_rates: bool = False, record_dt: floa
                 sim, PDController(), horizon, 0.1, force_limits=ForceLimits().vector(), record_dt=record_dt
             )
         else:
-            result = run_closed_loop(
-                sim, _controller(name), horizon, exact_rates=exact_rates, record_dt=record_dt
-            )
+            result = run_closed_loop(sim, _controller(name), horizon, exact_rates=exact_rates, record_dt=record_dt)
         out[name] = (result, metrics(result, horizon))
     return out
 
@@ -147,9 +143,7 @@ def write_figures(study: dict, s: np.ndarray, out: Path, dpi: int = 80) -> list[
             values = result["displacement"][0][:, axis, :]
             title = f"Fig. {surface_figs[axis]}: {AXES[axis]}(s, t), {label}"
             fig = plt.figure(figsize=(5, 4))
-            _surface(
-                fig.add_subplot(projection="3d"), s, result["t_field"], values, title, stride_t, stride_s
-            )
+            _surface(fig.add_subplot(projection="3d"), s, result["t_field"], values, title, stride_t, stride_s)
             path = out / f"fig{surface_figs[axis]:02d}_{name}_{AXES[axis]}.png"
             fig.savefig(path, dpi=dpi, bbox_inches="tight")
             plt.close(fig)
@@ -206,9 +200,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description="Reproduce the paper's Section IV study.")
     parser.add_argument("--out", type=Path, default=Path("runs/paper"), help="output directory")
     parser.add_argument("--horizon", type=float, default=100.0, help="simulated time per case [s]")
-    parser.add_argument(
-        "--exact-rates", action="store_true", help="exact top rates, not backward differences"
-    )
+    parser.add_argument("--exact-rates", action="store_true", help="exact top rates, not backward differences")
     parser.add_argument("--no-figures", action="store_true", help="write only the metrics")
     parser.add_argument("--dpi", type=int, default=80)
     args = parser.parse_args(argv)

@@ -56,9 +56,7 @@ def run_closed_loop(
     if record_dt is not None:
         record_every = round(record_dt / control_dt)
         if record_every < 1 or abs(record_every * control_dt - record_dt) > 1e-9:
-            raise ValueError(
-                f"record_dt must be a whole multiple of control_dt={control_dt}, got {record_dt}"
-            )
+            raise ValueError(f"record_dt must be a whole multiple of control_dt={control_dt}, got {record_dt}")
     n = sim.num_envs
     controller.reset(num_envs=n)
     adaptive = hasattr(controller, "mass_estimate")

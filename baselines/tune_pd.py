@@ -49,9 +49,7 @@ def axis_scores(kp: np.ndarray, kd: np.ndarray, steps: int = EPISODE_STEPS) -> n
     task = RiserTask(n, config)
     rngs = [np.random.default_rng(e) for e in range(n)]
     observation, _ = task.reset(np.arange(n), rngs)
-    policy = PDController(
-        kp=kp, kd=kd, scales=config.scales, limits=config.limits, control_dt=config.control_dt
-    )
+    policy = PDController(kp=kp, kd=kd, scales=config.scales, limits=config.limits, control_dt=config.control_dt)
     weights = np.full(config.n_elements + 1, 1.0 / config.n_elements)  # trapezoid, as the env
     weights[[0, -1]] *= 0.5
     shares = np.zeros((n, 3))
@@ -107,10 +105,7 @@ def tune(steps: int = EPISODE_STEPS, verbose: bool = True) -> tuple[np.ndarray, 
             score = float(totals[k])
             best_kp, best_kd = candidates[k, :3], candidates[k, 3:]
             if verbose:
-                print(
-                    f"  step 10^{step:.4g}: kp = {best_kp.round(-3)}, kd = {best_kd.round(-3)}, "
-                    f"score {score:.4g}"
-                )
+                print(f"  step 10^{step:.4g}: kp = {best_kp.round(-3)}, kd = {best_kd.round(-3)}, score {score:.4g}")
         else:
             step /= 2.0
     if verbose:

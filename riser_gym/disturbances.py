@@ -231,9 +231,7 @@ def resolve_vessel_disturbance(value: str | VesselDisturbance) -> VesselDisturba
         return value
     if isinstance(value, str) and value in _VESSEL_NAMES:
         return _VESSEL_NAMES[value]()
-    raise ValueError(
-        f"vessel_disturbance must be one of {sorted(_VESSEL_NAMES)} or a VesselDisturbance, got {value!r}"
-    )
+    raise ValueError(f"vessel_disturbance must be one of {sorted(_VESSEL_NAMES)} or a VesselDisturbance, got {value!r}")
 
 
 def resolve_distributed_load(value: str | CurrentLoad) -> CurrentLoad:

@@ -41,12 +41,7 @@ OBSERVATION_SIZE = 3 * len(MEASUREMENT_FIELDS)
 
 
 def _positive(owner: str, name: str, value: float) -> float:
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, (int, float))
-        or not math.isfinite(value)
-        or value <= 0
-    ):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
         raise ValueError(f"{owner}.{name} must be a positive finite number, got {value!r}")
     return float(value)
 
@@ -75,9 +70,7 @@ class ObservationScales:
 
 def measurements_to_observation(measurements: dict, scales: ObservationScales) -> np.ndarray:
     """Scaled float32 observation ``(..., 12)`` from a dict of ``(..., 3)`` physical arrays."""
-    parts = [
-        np.asarray(measurements[name], dtype=float) / getattr(scales, name) for name in MEASUREMENT_FIELDS
-    ]
+    parts = [np.asarray(measurements[name], dtype=float) / getattr(scales, name) for name in MEASUREMENT_FIELDS]
     return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
@@ -86,9 +79,7 @@ def observation_to_measurements(observation, scales: ObservationScales) -> dict[
     obs = np.asarray(observation, dtype=float)
     if obs.shape[-1:] != (OBSERVATION_SIZE,):
         raise ValueError(f"observation must have last dimension {OBSERVATION_SIZE}, got shape {obs.shape}")
-    return {
-        name: obs[..., 3 * k : 3 * k + 3] * getattr(scales, name) for k, name in enumerate(MEASUREMENT_FIELDS)
-    }
+    return {name: obs[..., 3 * k : 3 * k + 3] * getattr(scales, name) for k, name in enumerate(MEASUREMENT_FIELDS)}
 
 
 @dataclass(frozen=True)

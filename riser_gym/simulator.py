@@ -181,11 +181,7 @@ class RiserSimulator:
     def set_disturbances(self, vessel_disturbance=None, distributed_load=None, env_ids=None) -> None:
         """Change the vessel disturbance and/or the distributed load of some envs."""
         ids = self._env_indices(env_ids)
-        vessel = (
-            None
-            if vessel_disturbance is None
-            else _per_env(vessel_disturbance, len(ids), "vessel_disturbance")
-        )
+        vessel = None if vessel_disturbance is None else _per_env(vessel_disturbance, len(ids), "vessel_disturbance")
         load = None if distributed_load is None else _per_env(distributed_load, len(ids), "distributed_load")
         for k, e in enumerate(ids):
             if vessel is not None:
@@ -218,9 +214,7 @@ class RiserSimulator:
         if arr.shape == expected:
             arr = np.broadcast_to(arr, (n,) + expected)
         if arr.shape != (n,) + expected:
-            raise ValueError(
-                f"{name} must have shape {expected} or {(n,) + expected} (rows p, q, r), got {arr.shape}"
-            )
+            raise ValueError(f"{name} must have shape {expected} or {(n,) + expected} (rows p, q, r), got {arr.shape}")
         if not np.all(np.isfinite(arr)):
             raise ValueError(f"{name} must be finite")
         if np.any(arr[:, :, 0] != 0.0):
@@ -254,9 +248,7 @@ class RiserSimulator:
         if len(ids) == 0:
             return
         t = self._steps[ids] * self.dt
-        self._force[ids] = reference.total_forces(
-            self._x[ids], t, self._rows[ids], self._profile[ids], self.h
-        )
+        self._force[ids] = reference.total_forces(self._x[ids], t, self._rows[ids], self._profile[ids], self.h)
 
     # ------------------------------------------------------------------ stepping
     def _check_force(self, force) -> np.ndarray:
@@ -272,14 +264,8 @@ class RiserSimulator:
     def steps_for(self, duration: float) -> int:
         """Number of internal steps in ``duration`` seconds (a whole multiple of ``dt``)."""
         n = round(duration / self.dt)
-        if (
-            not math.isfinite(duration)
-            or duration < 0
-            or abs(n * self.dt - duration) > 1e-9 * max(1.0, duration)
-        ):
-            raise ValueError(
-                f"duration must be a non-negative whole multiple of dt={self.dt} s, got {duration}"
-            )
+        if not math.isfinite(duration) or duration < 0 or abs(n * self.dt - duration) > 1e-9 * max(1.0, duration):
+            raise ValueError(f"duration must be a non-negative whole multiple of dt={self.dt} s, got {duration}")
         return int(n)
 
     def advance(self, force, duration: float) -> None:

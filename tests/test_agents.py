@@ -126,10 +126,7 @@ def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
         assert np.isfinite(entry["score"]["mean"]) and entry["score"]["mean"] > 0
         assert entry["length"]["mean"] == SHORT["max_episode_steps"]
     assert summary["policies"]["zero"]["control_energy"]["mean"] == 0.0
-    assert (
-        summary["policies"]["sgn"]["chattering"]["mean"]
-        > summary["policies"]["adaptive"]["chattering"]["mean"]
-    )
+    assert summary["policies"]["sgn"]["chattering"]["mean"] > summary["policies"]["adaptive"]["chattering"]["mean"]
     rows = (out / "episodes.csv").read_text().strip().splitlines()
     assert len(rows) == 1 + 5 * 2
     assert (out / "scores.png").stat().st_size > 0 and (out / "traces.png").stat().st_size > 0

@@ -126,9 +126,7 @@ def test_pd_law():
 def test_adaptive_law_removes_energy_from_an_undisturbed_linear_riser():
     # no damping, no loads, small amplitude: uncontrolled, the energy stays; controlled, it drains
     params = RiserParams(c=0.0, d_a=0.0)
-    sim = RiserSimulator(
-        params, n_elements=40, num_envs=2, vessel_disturbance="none", distributed_load="none"
-    )
+    sim = RiserSimulator(params, n_elements=40, num_envs=2, vessel_disturbance="none", distributed_load="none")
     sim.reset(displacement=0.1 * sim.paper_initial_displacement())
     start = sim.energy()
     controller = AdaptiveRobustController()
@@ -219,9 +217,7 @@ def test_bad_observations_raise(policy_class):
         policy.predict(obs)
 
 
-@pytest.mark.parametrize(
-    "name", ["k", "kappa_p", "kappa_q", "kappa_r", "mu_1", "mu_2", "mu_3", "mu_4", "riser_length"]
-)
+@pytest.mark.parametrize("name", ["k", "kappa_p", "kappa_q", "kappa_r", "mu_1", "mu_2", "mu_3", "mu_4", "riser_length"])
 def test_negative_adaptive_gains_raise(name):
     with pytest.raises(ValueError, match=name):
         AdaptiveGains(**{name: -1.0})

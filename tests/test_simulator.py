@@ -76,9 +76,7 @@ def _sampled_solution(n_elements: int, dt: float, duration: float = 4.0, samples
     case: a boundary-compatible mixture of linear modes, 10 m at the top, damping on, no
     forcing (a load switched on at t = 0 would start a non-smooth wave)."""
     params = RiserParams()
-    sim = RiserSimulator(
-        params, n_elements=n_elements, dt=dt, vessel_disturbance="none", distributed_load="none"
-    )
+    sim = RiserSimulator(params, n_elements=n_elements, dt=dt, vessel_disturbance="none", distributed_load="none")
     sim.reset(displacement=smooth_initial_shape(params, sim.s, amplitude=10.0))
     stride = n_elements // 25
     out = []
@@ -201,12 +199,8 @@ def test_swapping_p_and_q_swaps_the_solution():
 
 def _mixed_batch_setup(num_envs: int):
     rng = np.random.default_rng(3)
-    params = [
-        RiserParams(M=9.6e6 * rng.uniform(0.7, 1.3), T=3e8 * rng.uniform(0.8, 1.2)) for _ in range(num_envs)
-    ]
-    loads = [
-        CurrentLoad(surface_speed=rng.uniform(0, 2), heading=rng.uniform(-3, 3)) for _ in range(num_envs)
-    ]
+    params = [RiserParams(M=9.6e6 * rng.uniform(0.7, 1.3), T=3e8 * rng.uniform(0.8, 1.2)) for _ in range(num_envs)]
+    loads = [CurrentLoad(surface_speed=rng.uniform(0, 2), heading=rng.uniform(-3, 3)) for _ in range(num_envs)]
     vessels = ["paper" if k % 2 else "none" for k in range(num_envs)]
     forces = rng.normal(0, 2e5, size=(num_envs, 3))
     return params, loads, vessels, forces
@@ -238,9 +232,7 @@ def test_numba_kernel_matches_numpy_reference():
         slow.advance(forces, 0.5)
     scale = np.max(np.abs(slow.displacement))
     np.testing.assert_allclose(fast.displacement, slow.displacement, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(
-        fast.velocity, slow.velocity, rtol=0, atol=1e-10 * np.max(np.abs(slow.velocity))
-    )
+    np.testing.assert_allclose(fast.velocity, slow.velocity, rtol=0, atol=1e-10 * np.max(np.abs(slow.velocity)))
     np.testing.assert_array_equal(fast.t, slow.t)
 
 
