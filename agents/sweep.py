@@ -235,11 +235,11 @@ def _tuned_for(spec: dict, train: dict, tuned_entries: list[dict]) -> dict | Non
     return {k: v for k, v in matches[0].items() if k in ("alpha", "hp")} if matches else None
 
 
-def _read_tuned(spec: dict, spec_dir: Path) -> list[dict]:
+def _read_tuned(spec: dict) -> list[dict]:
+    """The best configs of a search (``tuned:``, a path relative to the current directory)."""
     if "tuned" not in spec:
         return []
-    path = Path(spec["tuned"])
-    path = path if path.is_absolute() else (Path.cwd() / path)
+    path = Path(spec["tuned"]).resolve()
     if not path.is_file():
         raise SpecError(f"tuned: no file {path} (write it with `python sweep.py <search file>`)")
     return json.loads(path.read_text())["best"]
@@ -331,7 +331,7 @@ def expand_trials(spec: dict, out: str | Path | None = None, validate: bool = Tr
     fastest), each checked by ``train.py``'s parser before any work."""
     sweep_out = sweep_out_dir(spec, out)
     grid = spec.get("grid", {})
-    tuned_entries = _read_tuned(spec, Path.cwd())
+    tuned_entries = _read_tuned(spec)
     trials = []
     for values in itertools.product(*grid.values()):
         params = dict(zip(grid, values, strict=True))

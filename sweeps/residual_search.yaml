@@ -2,8 +2,9 @@
 #   python sweep.py sweeps/residual_search.yaml
 # Random search (seeded) over three parameters, 6 samples per algorithm = 12 trials of 20000 steps.
 # Objective: the agent's mean episode cost (minimised) from evaluate.py on 8 *validation* episodes,
-# seeds 10000-10007: disjoint from training (< 10000) and from the results' held-out test seeds
-# (20000+), so the test scores stay unbiased by the search.
+# seeds 15000-15007: disjoint from training (< 10000), from train.py's periodic evaluation that picks
+# best_model.zip (10000-10003) and from the results' held-out test seeds (20000+), so the test
+# scores stay unbiased by the search.
 #   alpha             residual size, a fraction of the force limits: a bigger residual can do more,
 #                     and harm more, around the adaptive law's 21 % peak force
 #   hp.learning_rate  both algorithms' Adam step size
@@ -35,7 +36,7 @@ train:
 evaluate:
   policies: [adaptive]
   episodes: 8
-  seed: 10000
+  seed: 15000
   no_plots: true
 ray:
   cpus_per_trial: 1
