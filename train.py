@@ -14,6 +14,7 @@ package versions: enough to repeat the run), ``checkpoints/`` (model and replay 
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import re
 import sys
@@ -43,6 +44,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=0.2,
         help="residual size, a fraction of the force limits, in [0, 1] (default: 0.2)",
     )
+    parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=True,
+                        help="running normalisation of the agent's observations (default: on)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=20_000, help="total env steps (default: 20000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
@@ -103,7 +106,8 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
     return {
         "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
-        "history": args.history, "timesteps": args.timesteps, "seed": args.seed, "n_envs": args.n_envs,
+        "history": args.history, "normalize": args.normalize, "timesteps": args.timesteps, "seed": args.seed,
+        "n_envs": args.n_envs,
         "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
         "eval_seed": args.eval_seed, "checkpoint_freq": args.checkpoint_freq,
         "hyperparameters": hyperparameters, "env_kwargs": env_kwargs,
@@ -136,6 +140,7 @@ def latest_checkpoint(run_dir: Path) -> tuple[Path | None, int]:
 
 def make_callbacks(config: dict, run_dir: Path):
     from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
     from agents.evaluation import run_episodes
     from agents.factory import POLICY_NAMES, make_vec_env
@@ -143,7 +148,7 @@ def make_callbacks(config: dict, run_dir: Path):
     n_envs = config["n_envs"]
     checkpoint = CheckpointCallback(
         save_freq=max(1, config["checkpoint_freq"] // n_envs), save_path=str(run_dir / "checkpoints"),
-        save_replay_buffer=config["algo"] in ("sac", "td3"),
+        save_replay_buffer=config["algo"] in ("sac", "td3"), save_vecnormalize=True,
     )  # fmt: skip
 
     class BaselineEval(BaseCallback):
@@ -166,7 +171,12 @@ def make_callbacks(config: dict, run_dir: Path):
                 metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, config["eval_seed"])
                 self.baseline_score = float(np.mean(metrics["score"]))
             venv = make_vec_env(config["env"], k, residual=config["residual"], alpha=config["alpha"],
-                                history=config["history"], **kwargs)  # fmt: skip
+                                history=config["history"], normalize=config["normalize"], **kwargs)  # fmt: skip
+            training_norm = self.model.get_vec_normalize_env()
+            if training_norm is not None:  # evaluate with the statistics learnt so far, frozen
+                eval_norm = unwrap_vec_normalize(venv)
+                eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
+                eval_norm.training = False
             metrics, _ = run_episodes(self.model, venv, config["eval_seed"])
             score = float(np.mean(metrics["score"]))
             relative = score / self.baseline_score
@@ -178,6 +188,8 @@ def make_callbacks(config: dict, run_dir: Path):
             if score < self.best:
                 self.best = score
                 self.model.save(run_dir / "best_model.zip")
+                if training_norm is not None:
+                    training_norm.save(run_dir / "best_vecnormalize.pkl")
             self.log_path.write_text(json.dumps(self.history, indent=1))
 
         def _on_step(self) -> bool:
@@ -194,14 +206,21 @@ def make_callbacks(config: dict, run_dir: Path):
 
 
 def train(config: dict, resume: bool = False) -> Path:
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize
+
     from agents.factory import ALGORITHM_CLASSES, make_model, make_vec_env
 
     run_dir = Path(config["out"])
     run_dir.mkdir(parents=True, exist_ok=True)
-    venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
-                        alpha=config["alpha"], history=config["history"])  # fmt: skip
-    venv.seed(config["seed"])
     checkpoint, done_steps = latest_checkpoint(run_dir) if resume else (None, 0)
+    stats = run_dir / "checkpoints" / f"rl_model_vecnormalize_{done_steps}_steps.pkl"
+    venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
+                        alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
+                        normalize_stats=stats if checkpoint is not None and stats.exists() else None)  # fmt: skip
+    norm = unwrap_vec_normalize(venv)
+    if norm is not None:
+        norm.training = True  # statistics keep updating while training, also after a resume
+    venv.seed(config["seed"])
     if checkpoint is not None:
         model = ALGORITHM_CLASSES[config["algo"]].load(checkpoint, env=venv, device="cpu",
                                                        tensorboard_log=str(run_dir / "tb"))  # fmt: skip
@@ -222,6 +241,8 @@ def train(config: dict, resume: bool = False) -> Path:
                     reset_num_timesteps=checkpoint is None, progress_bar=config["progress_bar"],
                     tb_log_name="run")  # fmt: skip
     model.save(run_dir / "final_model.zip")
+    if norm is not None:
+        norm.save(run_dir / "vecnormalize.pkl")
     wall = time.perf_counter() - start
     summary = {"timesteps": int(model.num_timesteps), "wall_s_this_session": wall}
     evaluations = run_dir / "evaluations.json"

@@ -9,11 +9,12 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
-from stable_baselines3.common.vec_env import VecEnv, VecFrameStack
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecNormalize
 
 from agents.config import ALGORITHMS
 from agents.residual import ResidualVecEnv
 from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
+from baselines.adaptive_pd import AdaptivePDController
 from baselines.classical import PDController, ZeroController
 
 __all__ = ["ALGORITHM_CLASSES", "POLICY_NAMES", "check_env_id", "load_policy", "make_model", "make_vec_env"]
@@ -25,6 +26,7 @@ POLICY_NAMES = {
     "pd": PDController,
     "sgn": SgnAdaptiveController,
     "adaptive": AdaptiveRobustController,
+    "adaptive_pd": AdaptivePDController,
 }
 
 
@@ -44,10 +46,17 @@ def make_vec_env(
     residual: bool = False,
     alpha: float = 0.2,
     history: int = 1,
+    normalize: bool = False,
+    normalize_stats: str | Path | None = None,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
-    optionally the residual wrapper on top of the adaptive law, optionally a stack of the
-    last ``history`` observations (boundary-only sensing makes the task partially observed)."""
+    optionally the residual wrapper on top of the adaptive law, optionally running
+    observation normalisation (``VecNormalize``, observations only: the reward is the
+    benchmark's score and stays as it is), optionally a stack of the last ``history``
+    observations (boundary-only sensing makes the task partially observed).
+
+    ``normalize_stats``: a saved ``VecNormalize`` (``.pkl``) whose statistics are loaded and
+    frozen, for evaluation."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
@@ -56,6 +65,11 @@ def make_vec_env(
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, **(env_kwargs or {}))
     if residual:
         venv = ResidualVecEnv(venv, alpha=alpha)
+    if normalize and normalize_stats is not None:
+        venv = VecNormalize.load(str(normalize_stats), venv)
+        venv.training = False
+    elif normalize:
+        venv = VecNormalize(venv, norm_obs=True, norm_reward=False, clip_obs=10.0)
     if history > 1:
         venv = VecFrameStack(venv, n_stack=history)
     return venv
@@ -100,15 +114,12 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
     if model_path is None:
         raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
+    stats = run_dir / ("best_vecnormalize.pkl" if model_path.name == "best_model.zip" else "vecnormalize.pkl")
     merged_kwargs = dict(config.get("env_kwargs") or {})
     merged_kwargs.update(env_kwargs or {})
     venv = make_vec_env(
-        env_id,
-        n_envs,
-        merged_kwargs,
-        residual=config["residual"],
-        alpha=config["alpha"],
-        history=config["history"],
-    )
+        env_id, n_envs, merged_kwargs, residual=config["residual"], alpha=config["alpha"], history=config["history"],
+        normalize=config.get("normalize", False), normalize_stats=stats,
+    )  # fmt: skip
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     return model, venv
