@@ -57,6 +57,8 @@ def main(argv: list[str] | None = None) -> None:
     except SpecError as error:
         print(f"sweep.py: error: {error}", file=sys.stderr)
         raise SystemExit(2) from None
+    except KeyboardInterrupt:  # the trials were cancelled and the summary written: rerun to continue
+        raise SystemExit(130) from None
 
 
 if __name__ == "__main__":

@@ -373,27 +373,33 @@ def _attempts(log: Path) -> int:
     return sum(line.startswith(_ATTEMPT) for line in log.read_text(errors="replace").splitlines())
 
 
-def _intact(checkpoint: Path) -> bool:
+def _checkpoint_parts(checkpoints: Path, steps: int) -> list[Path]:
+    """The files one checkpoint of ``train.py`` may have: the model, the replay buffer (SAC,
+    TD3) and the observation normaliser's statistics."""
+    names = ["rl_model_{}_steps.zip", "rl_model_replay_buffer_{}_steps.pkl", "rl_model_vecnormalize_{}_steps.pkl"]
+    return [checkpoints / name.format(steps) for name in names]
+
+
+def _intact(checkpoints: Path, steps: int) -> bool:
     import pickle
     import zipfile
 
+    model, *pickles = _checkpoint_parts(checkpoints, steps)
     try:
-        with zipfile.ZipFile(checkpoint) as archive:
+        with zipfile.ZipFile(model) as archive:
             if archive.testzip() is not None:
                 return False
-        buffer = checkpoint.with_name(checkpoint.name.replace("rl_model_", "rl_model_replay_buffer_")).with_suffix(
-            ".pkl"
-        )
-        if buffer.exists():
-            with open(buffer, "rb") as handle:
-                pickle.load(handle)
+        for part in pickles:
+            if part.exists():
+                with open(part, "rb") as handle:
+                    pickle.load(handle)
         return True
     except Exception:  # a checkpoint cut short by a kill: zip or pickle errors of every kind
         return False
 
 
 def set_aside_broken_checkpoints(run_dir: Path) -> list[Path]:
-    """Move the newest checkpoints that a kill cut short (and their replay buffers) to
+    """Move the newest checkpoints that a kill cut short (model, replay buffer, normaliser) to
     ``checkpoints/broken/``, so that ``train.py --resume`` takes the newest intact one."""
     moved = []
     pattern = re.compile(r"rl_model_(\d+)_steps\.zip")
@@ -402,12 +408,12 @@ def set_aside_broken_checkpoints(run_dir: Path) -> list[Path]:
         for p in (run_dir / "checkpoints").glob("rl_model_*_steps.zip")
         if (m := pattern.fullmatch(p.name))
     ]
-    for steps, path in sorted(found, reverse=True):
-        if _intact(path):
+    for steps, _ in sorted(found, reverse=True):
+        if _intact(run_dir / "checkpoints", steps):
             break
         broken = run_dir / "checkpoints" / "broken"
         broken.mkdir(exist_ok=True)
-        for part in (path, run_dir / "checkpoints" / f"rl_model_replay_buffer_{steps}_steps.pkl"):
+        for part in _checkpoint_parts(run_dir / "checkpoints", steps):
             if part.exists():
                 part.replace(broken / part.name)
                 moved.append(part)
