@@ -27,7 +27,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 
-__all__ = ["BoundaryPolicy", "check_positive", "check_non_negative"]
+__all__ = ["BoundaryPolicy", "check_non_negative", "check_positive", "env_config"]
 
 
 def _is_real(value) -> bool:
@@ -52,7 +52,7 @@ def check_non_negative(owner: str, name: str, value) -> float:
     return float(value)
 
 
-def _env_config(env):
+def env_config(env):
     """The ``TaskConfig`` of a ``RiserVessel3D`` env: wrapped, vector (Gymnasium or SB3) or not."""
     for holder in (env, getattr(env, "unwrapped", None)):
         config = getattr(holder, "config", None)
@@ -99,7 +99,7 @@ class BoundaryPolicy:
         ``env`` is a ``RiserVessel3D`` env (wrapped or not) or a vector env of them.
         Keyword arguments go to the constructor (and win over what is read from the env).
         """
-        config = _env_config(env)
+        config = env_config(env)
         kwargs.setdefault("scales", config.scales)
         kwargs.setdefault("limits", config.limits)
         kwargs.setdefault("control_dt", float(config.control_dt))

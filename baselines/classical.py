@@ -4,23 +4,37 @@ PD feeds back the measured top displacement and velocity on each axis,
 
     u = -kp_p p(l) - kd_p p_t(l),   v = -kp_q q(l) - kd_q q_t(l),   w = -kp_r r(l) - kd_r r_t(l),
 
-the classical mooring/dynamic-positioning law. The default gains are the result of the
-documented search in :mod:`baselines.tune_pd` on the nominal task (see its docstring).
+the classical mooring/dynamic-positioning law. Its gains are the result of the documented
+search in :mod:`baselines.tune_pd` on the env's score, one set per task preset
+(:data:`PD_GAINS`): ``"nominal"`` (``RiserVessel3D-v0``) and ``"random"``
+(``RiserVessel3DRandom-v0``, training seeds). ``PDController()`` has the nominal gains;
+``PDController.from_env(env)`` takes the preset of the env's task (:func:`task_preset`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from baselines.base import BoundaryPolicy
+from baselines.base import BoundaryPolicy, env_config
 from riser_gym.measurements import ForceLimits, ObservationScales
 
-__all__ = ["TUNED_KD", "TUNED_KP", "PDController", "ZeroController"]
+__all__ = ["PD_GAINS", "TUNED_KD", "TUNED_KP", "PDController", "ZeroController", "task_preset"]
 
-#: Position gains ``(kp_p, kp_q, kp_r)`` [N/m] from :mod:`baselines.tune_pd`.
-TUNED_KP = (3.65e6, 3.16e6, 6.49e5)
-#: Velocity gains ``(kd_p, kd_q, kd_r)`` [N s/m] from :mod:`baselines.tune_pd`.
-TUNED_KD = (7.5e6, 7.5e6, 3.16e6)
+#: PD gains ``(kp, kd)`` per axis ``(p, q, r)`` [N/m, N s/m] per task preset, from
+#: ``python -m baselines.tune_pd`` (README, "Baselines").
+PD_GAINS = {
+    "nominal": ((5.62e5, 5.62e5, 2.37e5), (2.74e6, 2.74e6, 1.78e6)),
+    "random": ((3.65e5, 3.65e5, 1.0e5), (1.33e6, 1.33e6, 4.22e5)),
+}
+#: Position gains ``(kp_p, kp_q, kp_r)`` [N/m] of the nominal preset.
+TUNED_KP = PD_GAINS["nominal"][0]
+#: Velocity gains ``(kd_p, kd_q, kd_r)`` [N s/m] of the nominal preset.
+TUNED_KD = PD_GAINS["nominal"][1]
+
+
+def task_preset(config) -> str:
+    """The gain preset of a task config: ``"random"`` for a randomised task, else ``"nominal"``."""
+    return "random" if config.domain_randomization else "nominal"
 
 
 def _gains(name: str, value) -> np.ndarray:
@@ -42,7 +56,8 @@ class PDController(BoundaryPolicy):
 
     Args:
         kp: position gains ``(kp_p, kp_q, kp_r)`` [N/m], or one for all axes, or ``(n, 3)``:
-            one row per env of a batch of ``n`` (used by the gain search).
+            one row per env of a batch of ``n`` (used by the gain search). Default: the
+            nominal preset (``from_env`` picks the env's preset).
         kd: velocity gains ``(kd_p, kd_q, kd_r)`` [N s/m], shaped like ``kp``.
         scales, limits, control_dt: see :class:`baselines.base.BoundaryPolicy`.
     """
@@ -58,6 +73,15 @@ class PDController(BoundaryPolicy):
         super().__init__(scales=scales, limits=limits, control_dt=control_dt)
         self.kp = _gains("kp", kp)
         self.kd = _gains("kd", kd)
+
+    @classmethod
+    def from_env(cls, env, **kwargs):
+        """As :meth:`BoundaryPolicy.from_env`, with the gains of the env's task preset
+        (:data:`PD_GAINS`, :func:`task_preset`) unless ``kp``, ``kd`` are given."""
+        kp, kd = PD_GAINS[task_preset(env_config(env))]
+        kwargs.setdefault("kp", kp)
+        kwargs.setdefault("kd", kd)
+        return super().from_env(env, **kwargs)
 
     def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
         return -self.kp * m["displacement"] - self.kd * m["velocity"]

@@ -15,13 +15,14 @@ from baselines.adaptive import (
     SgnAdaptiveController,
     project,
 )
-from baselines.classical import PDController, ZeroController
+from baselines.adaptive_pd import ADAPTIVE_PD_GAINS, AdaptivePDController
+from baselines.classical import PD_GAINS, PDController, ZeroController
 from baselines.rollout import run_closed_loop
 from riser_gym.measurements import ForceLimits, ObservationScales, measurements_to_observation
 from riser_gym.params import RiserParams
 from riser_gym.simulator import RiserSimulator
 
-ALL_POLICIES = (AdaptiveRobustController, SgnAdaptiveController, PDController, ZeroController)
+ALL_POLICIES = (AdaptiveRobustController, SgnAdaptiveController, PDController, ZeroController, AdaptivePDController)
 
 
 def _measurements(rng: np.random.Generator, n: int | None = None) -> dict:
@@ -120,6 +121,63 @@ def test_pd_law():
     }
     np.testing.assert_allclose(controller.force(m, 0.1), [-6.0, -2.0, -27.0])
     np.testing.assert_array_equal(ZeroController().force(m, 0.1), [0.0, 0.0, 0.0])
+
+
+def _measurement_sequence(seed: int, n: int, steps: int) -> list[dict]:
+    rng = np.random.default_rng(seed)
+    return [_measurements(rng, n) for _ in range(steps)]
+
+
+def test_adaptive_pd_with_zero_pd_gains_is_the_adaptive_law():
+    gains = AdaptiveGains(gamma_mass=1e9, gamma_disturbance=1e3)  # visible adaptation
+    combined = AdaptivePDController(kp=0.0, kd=0.0, gains=gains)
+    adaptive = AdaptiveRobustController(gains)
+    for m in _measurement_sequence(4, 3, 6):
+        np.testing.assert_array_equal(combined.force(m, 0.1), adaptive.force(m, 0.1))
+        np.testing.assert_array_equal(combined.mass_estimate, adaptive.mass_estimate)
+        np.testing.assert_array_equal(combined.disturbance_bound_estimate, adaptive.disturbance_bound_estimate)
+    assert np.all(combined.mass_estimate != gains.mass_initial)
+
+
+def test_adaptive_pd_is_the_adaptive_force_plus_the_pd_force():
+    # the two parents run side by side on the same measurements: the sum, bit for bit
+    gains = AdaptiveGains(gamma_mass=1e9, gamma_disturbance=1e3)
+    kp, kd = (1e6, 2e6, 3e5), (4e6, 5e6, 6e5)
+    combined = AdaptivePDController(kp=kp, kd=kd, gains=gains)
+    adaptive, pd = AdaptiveRobustController(gains), PDController(kp=kp, kd=kd)
+    for m in _measurement_sequence(5, 2, 6):
+        np.testing.assert_array_equal(combined.force(m, 0.1), adaptive.force(m, 0.1) + pd.force(m, 0.1))
+    np.testing.assert_array_equal(combined.mass_estimate, adaptive.mass_estimate)
+
+
+def test_adaptive_pd_episode_start_resets_its_adaptive_state():
+    gains = AdaptiveGains(gamma_mass=1e9, gamma_disturbance=1e3)
+    controller = AdaptivePDController(gains=gains)
+    scales = ObservationScales()
+    for m in _measurement_sequence(6, 2, 4):
+        controller.predict(measurements_to_observation(m, scales))
+    kept = controller.mass_estimate[1]
+    obs = measurements_to_observation(_measurements(np.random.default_rng(7), 2), scales)
+    fresh = AdaptivePDController(gains=gains).predict(obs[0])[0]
+    actions, _ = controller.predict(obs, episode_start=np.array([True, False]))
+    np.testing.assert_array_equal(actions[0], fresh)
+    assert controller.mass_estimate[1] != kept  # env 1 kept adapting
+    controller.reset(env_mask=np.array([True, False]))
+    assert controller.mass_estimate[0] == gains.mass_initial
+    np.testing.assert_array_equal(controller.disturbance_bound_estimate[0], gains.disturbance_initial)
+
+
+@pytest.mark.parametrize(("env_id", "preset"), [("RiserVessel3D-v0", "nominal"), ("RiserVessel3DRandom-v0", "random")])
+def test_from_env_takes_the_task_preset(env_id, preset):
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    venv = make_sb3_vec_env(env_id, num_envs=1)
+    for policy_class, presets in ((PDController, PD_GAINS), (AdaptivePDController, ADAPTIVE_PD_GAINS)):
+        policy = policy_class.from_env(venv)
+        np.testing.assert_array_equal(policy.kp, presets[preset][0])
+        np.testing.assert_array_equal(policy.kd, presets[preset][1])
+        np.testing.assert_array_equal(policy_class.from_env(venv, kp=1.0).kp, [1.0, 1.0, 1.0])
+    venv.close()
 
 
 # ---------------------------------------------------------------------- physics
@@ -267,23 +325,44 @@ def test_evaluate_policy_accepts_every_baseline(policy_class):
     single.close()
 
 
-def test_baselines_rank_on_the_nominal_task():
-    # the env's episode score on the paper's case: tuned PD < adaptive law < no control
-    from riser_gym.envs.task import RiserTask, TaskConfig
+def _episode_scores(policy_class, env_id: str, seeds: range) -> np.ndarray:
+    """The env's score (total cost) of one full episode per seed, batched (fewer than 8 envs:
+    the serial kernel, no parallel compile)."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
 
-    config = TaskConfig(max_episode_steps=1000)
-    scores = []
-    for policy in (PDController(), AdaptiveRobustController(), ZeroController()):
-        task = RiserTask(1, config)
-        rngs = [np.random.default_rng(0)]
-        obs, _ = task.reset(np.arange(1), rngs)
-        total = 0.0
-        for _ in range(1000):
-            action, _ = policy.predict(obs)
-            obs, reward, _, _, _ = task.step(action, rngs)
-            total -= float(reward[0])
-        scores.append(total)
-    assert scores[0] < scores[1] < scores[2]
+    venv = make_sb3_vec_env(env_id, num_envs=len(seeds))
+    venv.seed(seeds[0])
+    obs = venv.reset()
+    policy = policy_class.from_env(venv)
+    totals = np.zeros(len(seeds))
+    episode_start = np.ones(len(seeds), dtype=bool)
+    for _ in range(venv.config.max_episode_steps):
+        action, _ = policy.predict(obs, episode_start=episode_start)
+        obs, reward, episode_start, infos = venv.step(action)
+        totals -= reward
+        assert not any(info["termination_reason"] for info in infos)
+    venv.close()
+    return totals
+
+
+def test_baselines_rank_on_the_nominal_task():
+    # the env's episode score on the paper's case, lower is better: tuned PD < adaptive law
+    # < no control, and PD on the adaptive law beats the adaptive law. It does not beat PD
+    # alone (README, "Baselines"): the adaptive law's own velocity gain 2 kappa = 4e6 N s/m on
+    # p, q is above the tuned PD's 2.7e6, and a PD term can only add to it.
+    scores = {
+        policy_class: float(_episode_scores(policy_class, "RiserVessel3D-v0", range(1))[0])
+        for policy_class in (AdaptivePDController, PDController, AdaptiveRobustController, ZeroController)
+    }
+    assert scores[PDController] < scores[AdaptiveRobustController] < scores[ZeroController]
+    assert scores[AdaptivePDController] < scores[AdaptiveRobustController]
+
+
+def test_tuned_pd_beats_zero_control_on_random_training_seeds():
+    seeds = range(4)  # training seeds (the search's 0..15), never the held-out 1000+
+    pd = _episode_scores(PDController, "RiserVessel3DRandom-v0", seeds)
+    zero = _episode_scores(ZeroController, "RiserVessel3DRandom-v0", seeds)
+    assert pd.mean() < zero.mean()
 
 
 # ---------------------------------------------------------------------- paper study
