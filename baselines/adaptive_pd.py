@@ -9,6 +9,12 @@
 robust term, the PD term the position feedback the paper's law lacks (without it the vessel
 keeps the static offset of the current and the mean vessel force). The default PD gains are
 the result of :mod:`baselines.tune_pd` for this law, per task, as for PD.
+
+The adaptive part already feeds back the top velocity with ``2 kappa`` (4e6 N s/m on p, q),
+more than the env's score wants of a PD law (the tuned PD's ``kd`` is 2.74e6 on the nominal
+task, 1.33e6 on the random one); a PD term can only add to it, so the tuned ``kd`` on p, q is
+zero and the law scores a little above the tuned PD on the nominal task and well above it on
+the noisy random task, while beating the adaptive law alone on both (README, "Baselines").
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ __all__ = ["ADAPTIVE_PD_GAINS", "AdaptivePDController"]
 #: per task preset (:func:`baselines.classical.task_preset`), from ``python -m baselines.tune_pd``.
 ADAPTIVE_PD_GAINS = {
     "nominal": ((6.49e5, 6.49e5, 2.05e5), (0.0, 0.0, 5.62e5)),
-    "random": ((5.62e5, 5.62e5, 1.78e5), (0.0, 0.0, 0.0)),
+    "random": ((6.49e5, 6.49e5, 1.54e5), (0.0, 0.0, 0.0)),
 }
 
 
