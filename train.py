@@ -44,8 +44,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=0.2,
         help="residual size, a fraction of the force limits, in [0, 1] (default: 0.2)",
     )
-    parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=True,
-                        help="running normalisation of the agent's observations (default: on)")  # fmt: skip
+    parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
+                        help="running normalisation of the agent's observations (default: off)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=20_000, help="total env steps (default: 20000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
@@ -231,7 +231,8 @@ def train(config: dict, resume: bool = False) -> Path:
     else:
         if resume:
             print(f"no checkpoint in {run_dir}: starting from scratch")
-        model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(run_dir / "tb"))
+        model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(run_dir / "tb"),
+                           zero_init=config["residual"])  # fmt: skip
         config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
         (run_dir / "config.json").write_text(json.dumps(config, indent=1))
     remaining = config["timesteps"] - model.num_timesteps

@@ -40,6 +40,7 @@ class SACConfig:
     train_freq: int = 1
     gradient_steps: int = 2  # per vector step (8 transitions)
     ent_coef: str = "auto"
+    target_entropy: float = -3.0  # SB3's "auto" for 3-D actions; lower means quieter exploration
     log_std_init: float = -3.0
     net_arch: tuple[int, ...] = (64, 64)
 

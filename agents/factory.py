@@ -17,7 +17,15 @@ from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
 from baselines.adaptive_pd import AdaptivePDController
 from baselines.classical import PDController, ZeroController
 
-__all__ = ["ALGORITHM_CLASSES", "POLICY_NAMES", "check_env_id", "load_policy", "make_model", "make_vec_env"]
+__all__ = [
+    "ALGORITHM_CLASSES",
+    "POLICY_NAMES",
+    "check_env_id",
+    "load_policy",
+    "make_model",
+    "make_vec_env",
+    "zero_init_action_head",
+]
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
 #: The model-based baselines by name.
@@ -75,8 +83,37 @@ def make_vec_env(
     return venv
 
 
-def make_model(algo: str, venv: VecEnv, hyperparameters: dict, seed: int, tensorboard_log: str | None):
-    """An SB3 model of ``algo`` with ``hyperparameters`` (see :mod:`agents.config`)."""
+def zero_init_action_head(model) -> None:
+    """Zero the last layer of the policy's action mean, so that the untrained policy outputs 0.
+
+    For residual RL this starts training exactly at the base law (a random head would add a
+    random constant force of up to ``alpha`` times the limits); the head's gradient is not zero,
+    so learning starts at once (residual policy learning, Silver et al. 2018)."""
+    import torch
+
+    if isinstance(model, PPO):
+        head = model.policy.action_net
+    elif isinstance(model, SAC):
+        head = model.actor.mu
+    else:  # TD3: Sequential(..., Linear, Tanh)
+        head = model.actor.mu[-2]
+    with torch.no_grad():
+        head.weight.zero_()
+        head.bias.zero_()
+    if isinstance(model, TD3):
+        model.actor_target.load_state_dict(model.actor.state_dict())
+
+
+def make_model(
+    algo: str,
+    venv: VecEnv,
+    hyperparameters: dict,
+    seed: int,
+    tensorboard_log: str | None,
+    zero_init: bool = False,
+):
+    """An SB3 model of ``algo`` with ``hyperparameters`` (see :mod:`agents.config`); with
+    ``zero_init`` its untrained deterministic action is zero (:func:`zero_init_action_head`)."""
     if algo not in ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
     hp = dict(hyperparameters)
@@ -87,10 +124,13 @@ def make_model(algo: str, venv: VecEnv, hyperparameters: dict, seed: int, tensor
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
-    return ALGORITHM_CLASSES[algo](
+    model = ALGORITHM_CLASSES[algo](
         "MlpPolicy", venv, policy_kwargs=policy_kwargs, seed=seed, tensorboard_log=tensorboard_log,
         device="cpu", verbose=0, **hp,
     )  # fmt: skip
+    if zero_init:
+        zero_init_action_head(model)
+    return model
 
 
 def read_run_config(run_dir: str | Path) -> dict:

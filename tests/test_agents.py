@@ -53,6 +53,23 @@ def test_residual_with_zero_correction_reproduces_the_adaptive_law(alpha):
     assert np.abs(obs_r[..., 12:]).max() > 1e-3  # the base action is observed, and not trivially zero
 
 
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_untrained_residual_agent_starts_exactly_at_the_adaptive_law(algo):
+    """The zero-initialised action head makes the untrained agent's deterministic residual 0."""
+    from agents.config import default_hyperparameters
+    from agents.factory import make_model
+
+    venv = make_vec_env(ENV, 2, SHORT, residual=True, alpha=0.5)
+    model = make_model(algo, venv, default_hyperparameters(algo, ENV), seed=0, tensorboard_log=None, zero_init=True)
+    obs = venv.reset()
+    for _ in range(5):
+        actions, _ = model.predict(obs, deterministic=True)
+        np.testing.assert_array_equal(actions, np.zeros((2, 3), dtype=np.float32))
+        obs, _, _, _ = venv.step(actions)
+    random_head = make_model(algo, venv, default_hyperparameters(algo, ENV), seed=0, tensorboard_log=None)
+    assert np.abs(random_head.predict(obs, deterministic=True)[0]).max() > 1e-4  # the check can fail
+
+
 def test_residual_correction_changes_the_force_by_alpha_limits():
     wrapped = ResidualVecEnv(make_vec_env(ENV, 2, SHORT), alpha=0.25)
     obs = wrapped.reset()
