@@ -30,7 +30,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     from agents.config import ALGORITHMS
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--algo", default="sac", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: sac)")
+    parser.add_argument("--algo", default="ppo", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: ppo)")
     parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id (default: RiserVessel3D-v0)")
     parser.add_argument(
         "--residual",
@@ -41,18 +41,18 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     parser.add_argument(
         "--alpha",
         type=float,
-        default=0.2,
-        help="residual size, a fraction of the force limits, in [0, 1] (default: 0.2)",
+        default=None,
+        help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
     )
     parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
                         help="running normalisation of the agent's observations (default: off)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
-    parser.add_argument("--timesteps", type=int, default=20_000, help="total env steps (default: 20000)")
+    parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
     parser.add_argument("--n-envs", type=int, default=8, help="parallel envs in the batch (default: 8)")
     parser.add_argument("--out", default=None, help="run directory (default: runs/<algo>[-residual]-<env>-s<seed>)")
     parser.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue the run in RUN_DIR")
-    parser.add_argument("--eval-freq", type=int, default=10_000, help="env steps between evaluations (default: 10000)")
+    parser.add_argument("--eval-freq", type=int, default=5_000, help="env steps between evaluations (default: 5000)")
     parser.add_argument("--eval-episodes", type=int, default=4, help="episodes per evaluation (default: 4)")
     parser.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="first evaluation seed")
     parser.add_argument("--checkpoint-freq", type=int, default=10_000, help="env steps between checkpoints")
@@ -76,7 +76,7 @@ def _fail(message: str) -> None:
 
 def validate(args: argparse.Namespace) -> dict:
     """Check every setting before any work starts; return the run's config dict."""
-    from agents.config import default_hyperparameters, parse_overrides
+    from agents.config import RESIDUAL_ALPHA, default_hyperparameters, parse_overrides
     from agents.factory import check_env_id
 
     try:
@@ -87,6 +87,8 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(str(error))
     if not isinstance(env_kwargs, dict):
         _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    if args.alpha is None:
+        args.alpha = RESIDUAL_ALPHA[args.algo]
     checks = [
         (args.timesteps >= 1, f"--timesteps must be >= 1, got {args.timesteps}"),
         (args.n_envs >= 1, f"--n-envs must be >= 1, got {args.n_envs}"),

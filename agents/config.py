@@ -12,12 +12,12 @@ import dataclasses
 import json
 from dataclasses import dataclass
 
-__all__ = ["ALGORITHMS", "TASK_OVERRIDES", "default_hyperparameters", "parse_overrides"]
+__all__ = ["ALGORITHMS", "RESIDUAL_ALPHA", "TASK_OVERRIDES", "default_hyperparameters", "parse_overrides"]
 
 
 @dataclass(frozen=True)
 class PPOConfig:
-    learning_rate: float = 3e-4
+    learning_rate: float = 1e-4  # 3e-4 drifted away from the best residual policy (results/README.md)
     n_steps: int = 256  # per env: 8 envs x 256 = 2048 transitions per update
     batch_size: int = 256
     n_epochs: int = 10
@@ -25,7 +25,12 @@ class PPOConfig:
     gae_lambda: float = 0.95
     clip_range: float = 0.2
     ent_coef: float = 0.0
-    log_std_init: float = -1.0  # a quiet start: residual corrections begin small
+    log_std_init: float = -2.0  # a quiet start: residual corrections begin small
+    # generalised state-dependent exploration: noise that is a smooth function of the state
+    # (resampled every sde_sample_freq steps, -1: once per rollout), not white noise, which the
+    # rate cost |a - a_prev|^2 would charge at every step
+    use_sde: bool = True
+    sde_sample_freq: int = -1
     net_arch: tuple[int, ...] = (64, 64)
 
 
@@ -42,6 +47,8 @@ class SACConfig:
     ent_coef: str = "auto"
     target_entropy: float = -3.0  # SB3's "auto" for 3-D actions; lower means quieter exploration
     log_std_init: float = -3.0
+    use_sde: bool = False  # see PPOConfig
+    sde_sample_freq: int = -1
     net_arch: tuple[int, ...] = (64, 64)
 
 
@@ -60,6 +67,11 @@ class TD3Config:
 
 
 ALGORITHMS = {"ppo": PPOConfig, "sac": SACConfig, "td3": TD3Config}
+
+#: Default residual size ``alpha`` (a fraction of the force limits) per algorithm, chosen by the
+#: short search reported in results/README.md: PPO with gSDE improves steadily at 0.5, SAC's white
+#: exploration noise at 0.5 costs too much rate penalty and destabilised it, so it keeps 0.2.
+RESIDUAL_ALPHA = {"ppo": 0.5, "sac": 0.2, "td3": 0.2}
 
 #: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
 TASK_OVERRIDES: dict[str, dict[str, dict]] = {

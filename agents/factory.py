@@ -93,10 +93,10 @@ def zero_init_action_head(model) -> None:
 
     if isinstance(model, PPO):
         head = model.policy.action_net
-    elif isinstance(model, SAC):
+    else:  # SAC: Linear (or Sequential(Linear, Hardtanh) with gSDE); TD3: Sequential(..., Linear, Tanh)
         head = model.actor.mu
-    else:  # TD3: Sequential(..., Linear, Tanh)
-        head = model.actor.mu[-2]
+    if isinstance(head, torch.nn.Sequential):
+        head = [layer for layer in head if isinstance(layer, torch.nn.Linear)][-1]
     with torch.no_grad():
         head.weight.zero_()
         head.bias.zero_()

@@ -18,12 +18,11 @@ grid:
 train:
   timesteps: 50000
   n_envs: 8
-  alpha: 0.2
-  eval_freq: 10000
+  eval_freq: 5000
   eval_episodes: 4
   checkpoint_freq: 10000
 evaluate:
-  policies: [zero, pd, sgn, adaptive]
+  policies: [zero, pd, sgn, adaptive, adaptive_pd]
   episodes: 20
   seed: 20000
 ray:
