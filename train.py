@@ -44,6 +44,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=None,
         help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
     )
+    parser.add_argument("--smoothing", type=float, default=0.0,
+                        help="low-pass factor in [0, 1) of the residual correction (default: 0, none)")  # fmt: skip
     parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
                         help="running normalisation of the agent's observations (default: off)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
@@ -94,6 +96,7 @@ def validate(args: argparse.Namespace) -> dict:
         (args.n_envs >= 1, f"--n-envs must be >= 1, got {args.n_envs}"),
         (0 <= args.seed < DEFAULT_EVAL_SEED, f"--seed must be in [0, {DEFAULT_EVAL_SEED}), got {args.seed}"),
         (0.0 <= args.alpha <= 1.0, f"--alpha must be in [0, 1], got {args.alpha}"),
+        (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
         (args.history >= 1, f"--history must be >= 1, got {args.history}"),
         (args.eval_freq >= 1 and args.checkpoint_freq >= 1, "--eval-freq and --checkpoint-freq must be >= 1"),
         (args.eval_episodes >= 1, f"--eval-episodes must be >= 1, got {args.eval_episodes}"),
@@ -108,7 +111,8 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
     return {
         "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
-        "history": args.history, "normalize": args.normalize, "timesteps": args.timesteps, "seed": args.seed,
+        "history": args.history, "normalize": args.normalize, "smoothing": args.smoothing,
+        "timesteps": args.timesteps, "seed": args.seed,
         "n_envs": args.n_envs,
         "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
         "eval_seed": args.eval_seed, "checkpoint_freq": args.checkpoint_freq,
@@ -173,7 +177,8 @@ def make_callbacks(config: dict, run_dir: Path):
                 metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, config["eval_seed"])
                 self.baseline_score = float(np.mean(metrics["score"]))
             venv = make_vec_env(config["env"], k, residual=config["residual"], alpha=config["alpha"],
-                                history=config["history"], normalize=config["normalize"], **kwargs)  # fmt: skip
+                                history=config["history"], normalize=config["normalize"],
+                                smoothing=config.get("smoothing", 0.0), **kwargs)  # fmt: skip
             training_norm = self.model.get_vec_normalize_env()
             if training_norm is not None:  # evaluate with the statistics learnt so far, frozen
                 eval_norm = unwrap_vec_normalize(venv)
@@ -218,6 +223,7 @@ def train(config: dict, resume: bool = False) -> Path:
     stats = run_dir / "checkpoints" / f"rl_model_vecnormalize_{done_steps}_steps.pkl"
     venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
                         alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
+                        smoothing=config.get("smoothing", 0.0),
                         normalize_stats=stats if checkpoint is not None and stats.exists() else None)  # fmt: skip
     norm = unwrap_vec_normalize(venv)
     if norm is not None:

@@ -55,6 +55,7 @@ def make_vec_env(
     alpha: float = 0.2,
     history: int = 1,
     normalize: bool = False,
+    smoothing: float = 0.0,
     normalize_stats: str | Path | None = None,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
@@ -72,7 +73,7 @@ def make_vec_env(
         raise ValueError(f"history must be an integer >= 1, got {history!r}")
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, **(env_kwargs or {}))
     if residual:
-        venv = ResidualVecEnv(venv, alpha=alpha)
+        venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing)
     if normalize and normalize_stats is not None:
         venv = VecNormalize.load(str(normalize_stats), venv)
         venv.training = False
@@ -159,7 +160,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     merged_kwargs.update(env_kwargs or {})
     venv = make_vec_env(
         env_id, n_envs, merged_kwargs, residual=config["residual"], alpha=config["alpha"], history=config["history"],
-        normalize=config.get("normalize", False), normalize_stats=stats,
+        normalize=config.get("normalize", False), normalize_stats=stats, smoothing=config.get("smoothing", 0.0),
     )  # fmt: skip
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     return model, venv

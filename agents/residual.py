@@ -10,6 +10,12 @@ the same observation the env returns, and reset where an episode starts, exactly
 the base law runs alone; so with ``alpha = 0`` (or a policy that outputs zeros) the rollout
 is the adaptive baseline's, bit for bit. The agent observes ``[obs, base_action]``: what the
 sensors see and what the base law is about to do.
+
+Optional action smoothing (``smoothing = beta`` in [0, 1)): the correction applied is a
+first-order low-pass of the agent's actions, ``c_k = beta c_{k-1} + (1 - beta) a_k`` (``c = 0``
+at each episode start), so that noisy observations (the random task's sensors) do not become
+step-to-step force changes, which the reward's rate cost charges. The filter state ``c_{k-1}``
+is then observed too: ``[obs, base_action, c_{k-1}]``.
 """
 
 from __future__ import annotations
@@ -35,25 +41,36 @@ class ResidualVecEnv(VecEnvWrapper):
         base: the base law; ``None`` is :class:`AdaptiveRobustController` read from ``venv``.
     """
 
-    def __init__(self, venv: VecEnv, alpha: float = 0.2, base: BoundaryPolicy | None = None) -> None:
+    def __init__(
+        self, venv: VecEnv, alpha: float = 0.2, base: BoundaryPolicy | None = None, smoothing: float = 0.0
+    ) -> None:
         if isinstance(alpha, bool) or not isinstance(alpha, (int, float)) or not 0.0 <= alpha <= 1.0:
             raise ValueError(f"alpha must be a number in [0, 1], got {alpha!r}")
+        if isinstance(smoothing, bool) or not isinstance(smoothing, (int, float)) or not 0.0 <= smoothing < 1.0:
+            raise ValueError(f"smoothing must be a number in [0, 1), got {smoothing!r}")
         self.alpha = float(alpha)
+        self.smoothing = float(smoothing)
         self.base = AdaptiveRobustController.from_env(venv) if base is None else base
         inner = venv.observation_space
-        low = np.concatenate([inner.low, -np.ones(3, dtype=np.float32)]).astype(np.float32)
-        high = np.concatenate([inner.high, np.ones(3, dtype=np.float32)]).astype(np.float32)
+        extra = 6 if self.smoothing > 0.0 else 3
+        low = np.concatenate([inner.low, -np.ones(extra, dtype=np.float32)]).astype(np.float32)
+        high = np.concatenate([inner.high, np.ones(extra, dtype=np.float32)]).astype(np.float32)
         observation_space = spaces.Box(low, high, dtype=np.float32)
         action_space = spaces.Box(-1.0, 1.0, (3,), dtype=np.float32)
         super().__init__(venv, observation_space=observation_space, action_space=action_space)
         self._base_action = np.zeros((self.num_envs, 3), dtype=np.float32)
+        self._correction = np.zeros((self.num_envs, 3))
 
-    def _augment(self, obs: np.ndarray, base_action: np.ndarray) -> np.ndarray:
-        return np.concatenate([obs, base_action], axis=-1).astype(np.float32)
+    def _augment(self, obs: np.ndarray, base_action: np.ndarray, correction: np.ndarray | None = None) -> np.ndarray:
+        parts = [obs, base_action]
+        if self.smoothing > 0.0:
+            parts.append(self._correction if correction is None else correction)
+        return np.concatenate(parts, axis=-1).astype(np.float32)
 
     def reset(self) -> np.ndarray:
         obs = self.venv.reset()
         self.base.reset(num_envs=self.num_envs)
+        self._correction[:] = 0.0
         self._base_action, _ = self.base.predict(obs)
         return self._augment(obs, self._base_action)
 
@@ -62,7 +79,8 @@ class ResidualVecEnv(VecEnvWrapper):
         if not np.all(np.isfinite(actions)):
             raise ValueError("residual action must be finite (got NaN or inf)")
         self._residual = np.clip(actions, -1.0, 1.0)
-        env_action = np.clip(self._base_action + self.alpha * self._residual, -1.0, 1.0)
+        self._correction = self.smoothing * self._correction + (1.0 - self.smoothing) * self._residual
+        env_action = np.clip(self._base_action + self.alpha * self._correction, -1.0, 1.0)
         self.venv.step_async(env_action.astype(np.float32))
 
     def step_wait(self):
@@ -76,7 +94,8 @@ class ResidualVecEnv(VecEnvWrapper):
                 terminal[i] = infos[i]["terminal_observation"]
             terminal_action, _ = peek.predict(terminal)
             for i in done_ids:
-                infos[i]["terminal_observation"] = self._augment(terminal[i], terminal_action[i])
+                infos[i]["terminal_observation"] = self._augment(terminal[i], terminal_action[i], self._correction[i])
+            self._correction[done_ids] = 0.0
         for i in range(self.num_envs):
             infos[i]["base_action"] = self._base_action[i].copy()
             infos[i]["residual_action"] = self._residual[i].astype(np.float32)

@@ -81,6 +81,8 @@ TRAIN_KEYS = {
     "residual",
     "alpha",
     "history",
+    "smoothing",
+    "normalize",
     "timesteps",
     "seed",
     "n_envs",

@@ -86,6 +86,30 @@ def test_residual_correction_changes_the_force_by_alpha_limits():
         wrapped.step(np.full((2, 3), np.nan))
 
 
+def test_residual_smoothing_low_passes_the_correction_and_resets():
+    beta, alpha = 0.75, 0.5
+    wrapped = ResidualVecEnv(make_vec_env(ENV, 2, {"max_episode_steps": 3}), alpha=alpha, smoothing=beta)
+    plain = ResidualVecEnv(make_vec_env(ENV, 2, {"max_episode_steps": 3}), alpha=alpha)
+    obs, reference_obs = wrapped.reset(), plain.reset()
+    assert obs.shape == (2, 18) and reference_obs.shape == (2, 15)
+    limits = np.asarray(wrapped.get_attr("config")[0].force_limits)
+    correction = np.zeros(3)
+    resets = 0
+    for _ in range(5):  # crosses the autoreset after step 3
+        base = obs[0, 12:15].astype(np.float64)
+        np.testing.assert_array_equal(obs[0, 15:], correction.astype(np.float32))
+        correction = beta * correction + (1 - beta) * np.ones(3)
+        obs, _, dones, infos = wrapped.step(np.ones((2, 3)))
+        np.testing.assert_allclose(infos[0]["force"], np.clip(base + alpha * correction, -1, 1) * limits, rtol=1e-6)
+        if dones[0]:
+            np.testing.assert_array_equal(infos[0]["terminal_observation"][15:], correction.astype(np.float32))
+            correction = np.zeros(3)
+            resets += 1
+    assert resets == 1
+    with pytest.raises(ValueError, match="smoothing"):
+        ResidualVecEnv(make_vec_env(ENV, 1), smoothing=1.0)
+
+
 def _train(tmp_path, algo: str, *extra: str):
     hp = {
         "ppo": ["n_steps=64", "batch_size=64", "n_epochs=2"],
