@@ -1,11 +1,12 @@
-# The benchmark's second budget: residual PPO (the best agent of sweeps/results.yaml) trained 3x
-# longer, 150000 env steps, on both tasks x 3 seeds; scored like results.yaml on the same 20
-# held-out episodes (seeds 20000-20019) against zero, PD, sgn, the adaptive law and adaptive + PD.
+# The benchmark's second budget on the nominal task: residual PPO (the best agent of
+# sweeps/results.yaml) trained 3x longer, 150000 env steps, x 3 seeds; scored like results.yaml on
+# the same 20 held-out episodes (seeds 20000-20019) against zero, PD, sgn, the adaptive law and
+# adaptive + PD. The random task's long run is sweeps/results_random_smooth.yaml.
 #   python sweep.py sweeps/results_long.yaml
 name: results_long
 out: runs/sweeps/results_long
 grid:
-  env: [RiserVessel3D-v0, RiserVessel3DRandom-v0]
+  env: [RiserVessel3D-v0]
   algo: [ppo]
   residual: [true]
   seed: [0, 1, 2]
