@@ -68,12 +68,13 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
     assert names == [t["name"] for t in sweep.expand_trials(results, "/tmp/never")]  # deterministic
     last = trials[-1]
     assert last["dir"] == "/tmp/never/RiserVessel3DRandom-v0_sac_residual_s2"
-    assert last["evaluate"] == {"policies": ["zero", "pd", "sgn", "adaptive"], "episodes": 20, "seed": 20000,
+    assert last["evaluate"] == {"policies": ["zero", "pd", "sgn", "adaptive", "adaptive_pd"], "episodes": 20,
+                                "seed": 20000,
                                 "no_plots": False, "env_kwargs": {}}  # fmt: skip
     args = train.parse_args(sweep.train_argv(last["train"], last["hp"], Path(last["dir"])))
     assert (args.algo, args.env, args.residual, args.seed, args.timesteps, args.n_envs) == (
         "sac", "RiserVessel3DRandom-v0", True, 2, 50_000, 8)  # fmt: skip
-    for name in ("tiny.yaml", "residual_search.yaml"):
+    for name in ("tiny.yaml", "residual_search.yaml", "results_long.yaml", "results_random_smooth.yaml"):
         assert sweep.load_spec(SWEEPS / name)["name"] == Path(name).stem
 
 
