@@ -2,10 +2,12 @@
 
     python results/aggregate.py results/RiserVessel3D-v0 results/RiserVessel3DRandom-v0
 
-Policies trained with several seeds (run directories named ``..._s<seed>``) are pooled: their
-score relative to the adaptive law is computed per episode, paired on the episode seed, over
-all seeds x episodes, and given with a 95% Student-t interval; the per-training-seed means
-are listed beside it. Writes ``results/headline.md`` and ``results/headline.json``.
+A policy's score relative to the adaptive law is computed per episode, paired on the episode
+seed. For the baselines the 95% Student-t interval is over the held-out episodes. For agents
+trained with several seeds (run directories named ``..._s<seed>``) it is over the training
+seeds: each seed's mean over the episodes is one sample (on the deterministic nominal task the
+episodes are all alike, so the seeds are the only source of spread); the per-seed means are
+listed beside it. Writes ``results/headline.md`` and ``results/headline.json``.
 """
 
 from __future__ import annotations
@@ -58,9 +60,15 @@ def aggregate(eval_dir: Path) -> dict:
             g["per_seed"][train_seed].append(score / reference[int(r["seed"])] - 1.0)
     out = {}
     for name, g in groups.items():
+        if g["per_seed"]:  # one sample per training seed
+            relative = np.array([np.mean(v) for v in g["per_seed"].values()])
+            per_seed_scores = np.array(g["score"]).reshape(len(relative), -1).mean(axis=1)
+        else:
+            relative, per_seed_scores = np.array(g["relative"]), np.array(g["score"])
         out[name] = {
-            "score": interval(np.array(g["score"])),
-            "relative": interval(np.array(g["relative"])),
+            "score": interval(per_seed_scores),
+            "relative": interval(relative),
+            "samples": "training seeds" if g["per_seed"] else "episodes",
             "chattering": float(np.mean(g["chattering"])),
             "diverged": g["diverged"],
             "episodes": len(g["score"]),
@@ -81,16 +89,17 @@ def main(dirs: list[str]) -> None:
             f"### `{summary['env']}`: {summary['episodes']} held-out episodes (seeds "
             f"{summary['seeds'][0]}-{summary['seeds'][1]}) per policy and training seed",
             "",
-            "| policy | score (mean ± 95% CI) | vs adaptive law (paired, ± 95% CI) | per training seed | "
+            "| policy | score (mean ± 95% CI) | vs adaptive law (paired, ± 95% CI) | CI over | per training seed | "
             "chattering [N/s] | diverged |",
-            "|---|---|---|---|---|---|",
+            "|---|---|---|---|---|---|---|",
         ]
         for n in names:
             e = result[n]
             rel = "reference" if n == "adaptive" else f"{100 * e['relative'][0]:+.1f}% ± {100 * e['relative'][1]:.1f}%"
             seeds = ", ".join(f"{100 * v:+.0f}%" for v in e["per_seed_relative"].values()) or "-"
             lines.append(
-                f"| {n} | {e['score'][0]:.4g} ± {e['score'][1]:.2g} | {rel} | {seeds} | {e['chattering']:.3g} | "
+                f"| {n} | {e['score'][0]:.4g} ± {e['score'][1]:.2g} | {rel} | {e['samples']} | {seeds} | "
+                f"{e['chattering']:.3g} | "
                 f"{e['diverged']}/{e['episodes']} |"
             )
         tables.append("\n".join(lines))
