@@ -115,6 +115,8 @@ def _fmt(stat: dict, scale: float = 1.0, digits: int = 3) -> str:
     mean, half = stat["mean"] * scale, stat["ci95"] * scale
     if math.isnan(half):
         return f"{mean:.{digits}g}"
+    if half <= 1e-6 * abs(mean):  # identical episodes (the deterministic nominal task), up to rounding
+        return f"{mean:.{digits}g} ± 0"
     return f"{mean:.{digits}g} ± {half:.2g}"
 
 

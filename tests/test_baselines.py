@@ -298,10 +298,8 @@ def test_other_bad_parameters_raise():
 
 # ---------------------------------------------------------------------- env and SB3
 def _make_env(**kwargs):
-    if "RiserVessel3D-v0" not in gym.registry:
-        import riser_gym  # noqa: F401  (registration happens on import once the env lands)
-    if "RiserVessel3D-v0" not in gym.registry:
-        pytest.skip("RiserVessel3D-v0 is not registered yet (env pending)")
+    import riser_gym  # noqa: F401  (registers the ids)
+
     return gym.make("RiserVessel3D-v0", **kwargs)
 
 

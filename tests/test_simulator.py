@@ -131,7 +131,8 @@ def _discrete_frequencies(sim: RiserSimulator, axis: int) -> np.ndarray:
 
 
 def test_closed_form_characteristic_roots_are_roots():
-    scipy_optimize = pytest.importorskip("scipy.optimize")
+    import scipy.optimize as scipy_optimize  # a dev dependency: the independent root finder
+
     from riser_gym.modes import transverse_characteristic
 
     params = RiserParams()
