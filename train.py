@@ -44,6 +44,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=None,
         help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
     )
+    parser.add_argument("--base", default="adaptive", choices=["adaptive", "adaptive_pd", "pd", "sgn", "zero"],
+                        help="the baseline the residual corrects (default: adaptive, the paper's law)")  # fmt: skip
     parser.add_argument("--smoothing", type=float, default=0.0,
                         help="low-pass factor in [0, 1) of the residual correction (default: 0, none)")  # fmt: skip
     parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
@@ -111,7 +113,7 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
     return {
         "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
-        "history": args.history, "normalize": args.normalize, "smoothing": args.smoothing,
+        "history": args.history, "normalize": args.normalize, "smoothing": args.smoothing, "base": args.base,
         "timesteps": args.timesteps, "seed": args.seed,
         "n_envs": args.n_envs,
         "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
@@ -178,7 +180,8 @@ def make_callbacks(config: dict, run_dir: Path):
                 self.baseline_score = float(np.mean(metrics["score"]))
             venv = make_vec_env(config["env"], k, residual=config["residual"], alpha=config["alpha"],
                                 history=config["history"], normalize=config["normalize"],
-                                smoothing=config.get("smoothing", 0.0), **kwargs)  # fmt: skip
+                                smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
+                                **kwargs)  # fmt: skip
             training_norm = self.model.get_vec_normalize_env()
             if training_norm is not None:  # evaluate with the statistics learnt so far, frozen
                 eval_norm = unwrap_vec_normalize(venv)
@@ -223,7 +226,7 @@ def train(config: dict, resume: bool = False) -> Path:
     stats = run_dir / "checkpoints" / f"rl_model_vecnormalize_{done_steps}_steps.pkl"
     venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
                         alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
-                        smoothing=config.get("smoothing", 0.0),
+                        smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
                         normalize_stats=stats if checkpoint is not None and stats.exists() else None)  # fmt: skip
     norm = unwrap_vec_normalize(venv)
     if norm is not None:

@@ -57,6 +57,7 @@ def make_vec_env(
     normalize: bool = False,
     smoothing: float = 0.0,
     normalize_stats: str | Path | None = None,
+    base: str = "adaptive",
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -65,15 +66,18 @@ def make_vec_env(
     observations (boundary-only sensing makes the task partially observed).
 
     ``normalize_stats``: a saved ``VecNormalize`` (``.pkl``) whose statistics are loaded and
-    frozen, for evaluation."""
+    frozen, for evaluation. ``base`` names the baseline the residual corrects (the paper's
+    adaptive law by default; any name of :data:`POLICY_NAMES`)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
     if isinstance(history, bool) or not isinstance(history, int) or history < 1:
         raise ValueError(f"history must be an integer >= 1, got {history!r}")
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, **(env_kwargs or {}))
+    if base not in POLICY_NAMES:
+        raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
-        venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing)
+        venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing, base=POLICY_NAMES[base].from_env(venv))
     if normalize and normalize_stats is not None:
         venv = VecNormalize.load(str(normalize_stats), venv)
         venv.training = False
@@ -161,6 +165,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     venv = make_vec_env(
         env_id, n_envs, merged_kwargs, residual=config["residual"], alpha=config["alpha"], history=config["history"],
         normalize=config.get("normalize", False), normalize_stats=stats, smoothing=config.get("smoothing", 0.0),
+        base=config.get("base", "adaptive"),
     )  # fmt: skip
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     return model, venv

@@ -82,6 +82,7 @@ TRAIN_KEYS = {
     "alpha",
     "history",
     "smoothing",
+    "base",
     "normalize",
     "timesteps",
     "seed",

@@ -11,7 +11,6 @@ import evaluate
 import train
 from agents.factory import ALGORITHM_CLASSES, make_vec_env
 from agents.residual import ResidualVecEnv
-from baselines.adaptive import AdaptiveRobustController
 
 ENV = "RiserVessel3D-v0"
 SHORT = {"max_episode_steps": 30}  # short episodes: the rollouts below cross autoresets
@@ -31,15 +30,17 @@ def _rollout(venv, act, steps: int):
     return np.array(observations), np.array(rewards), np.array(dones_log)
 
 
-@pytest.mark.parametrize("alpha", [0.0, 0.3])
-def test_residual_with_zero_correction_reproduces_the_adaptive_law(alpha):
+@pytest.mark.parametrize("alpha, base", [(0.0, "adaptive"), (0.3, "adaptive"), (0.3, "pd")])
+def test_residual_with_zero_correction_reproduces_the_base_law(alpha, base):
+    from agents.factory import POLICY_NAMES
+
     n, steps = 3, 75
     plain = make_vec_env(ENV, n, SHORT)
     plain.seed(7)
-    law = AdaptiveRobustController.from_env(plain)
+    law = POLICY_NAMES[base].from_env(plain)
     obs_a, rew_a, done_a = _rollout(plain, lambda o, s: law.predict(o, episode_start=s)[0], steps)
 
-    wrapped = ResidualVecEnv(make_vec_env(ENV, n, SHORT), alpha=alpha)
+    wrapped = make_vec_env(ENV, n, SHORT, residual=True, alpha=alpha, base=base)
     wrapped.seed(7)
     # alpha = 0 with a random policy, or any alpha with a zero policy: both are the base law
     rng = np.random.default_rng(0)
@@ -82,6 +83,8 @@ def test_residual_correction_changes_the_force_by_alpha_limits():
         np.testing.assert_allclose(infos[i]["force"], expected, rtol=1e-6)
     with pytest.raises(ValueError, match="alpha"):
         ResidualVecEnv(make_vec_env(ENV, 1), alpha=1.5)
+    with pytest.raises(ValueError, match="base must be one of"):
+        make_vec_env(ENV, 1, residual=True, base="mpc")
     with pytest.raises(ValueError, match="finite"):
         wrapped.step(np.full((2, 3), np.nan))
 
