@@ -6,6 +6,7 @@ set -euo pipefail
 copy() {  # copy <sweep dir> <suffix>
   for trial in "$1"/*/; do
     name=$(basename "$trial"); name=${name%_learning_rate*}
+    name=${name/_smoothing0.9/_smooth}; name=${name/_smoothing0_/_}
     [ -f "$trial/best_model.zip" ] || continue
     seed=${name##*_s}; base=${name%_s*}
     dest="results/models/${base}${2}_s${seed}"
@@ -17,3 +18,4 @@ copy runs/sweeps/results ""
 copy runs/sweeps/results_long "_150k"
 copy runs/sweeps/results_random_smooth "_smooth_150k"
 copy runs/sweeps/results_long_lr3e-5 "_lr3e-5_150k"
+copy runs/sweeps/results_pd_base "_on_pd"

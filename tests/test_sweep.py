@@ -74,7 +74,14 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
     args = train.parse_args(sweep.train_argv(last["train"], last["hp"], Path(last["dir"])))
     assert (args.algo, args.env, args.residual, args.seed, args.timesteps, args.n_envs) == (
         "sac", "RiserVessel3DRandom-v0", True, 2, 50_000, 8)  # fmt: skip
-    for name in ("tiny.yaml", "residual_search.yaml", "results_long.yaml", "results_random_smooth.yaml"):
+    for name in (
+        "tiny.yaml",
+        "residual_search.yaml",
+        "results_long.yaml",
+        "results_random_smooth.yaml",
+        "results_pd_base.yaml",
+        "results_long_lr3e-5.yaml",
+    ):
         assert sweep.load_spec(SWEEPS / name)["name"] == Path(name).stem
 
 
