@@ -825,7 +825,9 @@ def run_search(
         if error or not isinstance(value, float) or math.isnan(value):
             continue
         group = tuple(result.config[k] for k in grid_keys)
-        if group not in best or value < best[group]["score"]:
+        # ties (e.g. residual agents still at their zero-initialised start) go to the first trial
+        # by name, so that a restored search picks the same best config whatever the result order
+        if group not in best or (value, trial["name"]) < (best[group]["score"], best[group]["trial"]):
             best[group] = {
                 "params": {k: result.config[k] for k in grid_keys},
                 **({"alpha": result.config["alpha"]} if "alpha" in result.config else {}),
