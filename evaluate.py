@@ -1,6 +1,6 @@
 """Score policies on the same seeded episodes, against the paper's adaptive law.
 
-    python evaluate.py --env RiserVessel3D-v0 --policies zero pd sgn adaptive runs/<name> \
+    python evaluate.py --env RiserVessel3D-v1 --policies zero pd sgn adaptive runs/<name> \
         --episodes 10 --seed 1000 --out results/eval
 
 Each policy (a baseline name, or a ``train.py`` run directory) runs ``--episodes`` episodes
@@ -26,7 +26,7 @@ REFERENCE = "adaptive"
 
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id")
+    parser.add_argument("--env", default="RiserVessel3D-v1", help="registered task id")
     parser.add_argument(
         "--policies",
         nargs="+",

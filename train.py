@@ -1,7 +1,7 @@
 """Train an SB3 agent on a riser task, with checkpoints, resume and periodic evaluation
 against the paper's adaptive law.
 
-    python train.py --algo sac --env RiserVessel3D-v0 --residual --timesteps 200000 --seed 0 \
+    python train.py --algo sac --env RiserVessel3D-v1 --residual --timesteps 200000 --seed 0 \
         --n-envs 8 --out runs/sac-residual
     python train.py --resume runs/sac-residual        # continue an interrupted run
 
@@ -31,7 +31,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--algo", default="ppo", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: ppo)")
-    parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id (default: RiserVessel3D-v0)")
+    parser.add_argument("--env", default="RiserVessel3D-v1", help="registered task id (default: RiserVessel3D-v1)")
     parser.add_argument(
         "--residual",
         action=argparse.BooleanOptionalAction,

@@ -75,7 +75,7 @@ RESIDUAL_ALPHA = {"ppo": 0.5, "sac": 0.2, "td3": 0.2}
 
 #: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
 TASK_OVERRIDES: dict[str, dict[str, dict]] = {
-    "RiserVessel3DRandom-v0": {"ppo": {"ent_coef": 0.001}},
+    "RiserVessel3DRandom-v1": {"ppo": {"ent_coef": 0.001}},
 }
 
 

@@ -5,7 +5,7 @@ settings::
 
     name: results
     out: runs/sweeps/results          # <sweep_out>; ``sweep.py --out`` overrides it
-    grid: {env: [RiserVessel3D-v0], algo: [ppo, sac], residual: [false, true], seed: [0, 1, 2]}
+    grid: {env: [RiserVessel3D-v1], algo: [ppo, sac], residual: [false, true], seed: [0, 1, 2]}
     train: {timesteps: 50000, n_envs: 8, hp: {sac: {batch_size: 256}}}
     evaluate: {policies: [zero, pd, sgn, adaptive], episodes: 20, seed: 20000}
     ray: {cpus_per_trial: 1, max_retries: 3}
@@ -198,7 +198,7 @@ def _format_value(value) -> str:
 def trial_name(params: dict) -> str:
     """A trial's directory name from its grid values, in the grid's key order: the value of
     ``algo`` and ``env``, ``residual``/``plain``, ``s<seed>``, else ``<key><value>``.
-    For example ``RiserVessel3D-v0_sac_residual_s0``."""
+    For example ``RiserVessel3D-v1_sac_residual_s0``."""
     parts = []
     for key, value in params.items():
         if key in ("algo", "env"):
@@ -218,7 +218,7 @@ def _resolve_train(spec: dict, params: dict, tuned: dict | None = None) -> tuple
     train = {k: v for k, v in spec.get("train", {}).items() if k != "hp" and not k.startswith("hp.")}
     train.update({k: v for k, v in params.items() if not k.startswith("hp.")})
     train.setdefault("algo", "sac")
-    train.setdefault("env", "RiserVessel3D-v0")
+    train.setdefault("env", "RiserVessel3D-v1")
     train.setdefault("residual", True)
     hp = dict(spec.get("train", {}).get("hp", {}).get(train["algo"], {}))
     hp.update({k[3:]: v for k, v in spec.get("train", {}).items() if k.startswith("hp.")})

@@ -6,8 +6,8 @@ PD feeds back the measured top displacement and velocity on each axis,
 
 the classical mooring/dynamic-positioning law. Its gains are the result of the documented
 search in :mod:`baselines.tune_pd` on the env's score, one set per task preset
-(:data:`PD_GAINS`): ``"nominal"`` (``RiserVessel3D-v0``) and ``"random"``
-(``RiserVessel3DRandom-v0``, training seeds). ``PDController()`` has the nominal gains;
+(:data:`PD_GAINS`): ``"nominal"`` (``RiserVessel3D-v1``) and ``"random"``
+(``RiserVessel3DRandom-v1``, training seeds). ``PDController()`` has the nominal gains;
 ``PDController.from_env(env)`` takes the preset of the env's task (:func:`task_preset`).
 """
 

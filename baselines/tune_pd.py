@@ -6,8 +6,8 @@ on a registered task (``--env``), prints every stage and the chosen gains; the p
 ``PD_GAINS`` and ``ADAPTIVE_PD_GAINS`` are its results (README, "Baselines").
 
 Score: the env's primary score, the episode's total cost ``-sum(reward)`` (lower is better),
-averaged over the training episodes: one episode of ``RiserVessel3D-v0`` (deterministic), or
-``RiserVessel3DRandom-v0`` seeded ``--seeds`` (default 0..15; the held-out evaluation seeds,
+averaged over the training episodes: one episode of ``RiserVessel3D-v1`` (deterministic), or
+``RiserVessel3DRandom-v1`` seeded ``--seeds`` (default 0..15; the held-out evaluation seeds,
 1000 and up, are never used here). Every episode of a stage runs in one batched SB3 VecEnv
 (:func:`riser_gym.envs.sb3.make_sb3_vec_env`, the registered kwargs) through the policy's
 ``predict``, each gain point on the same seeds (common random numbers: a deterministic
@@ -122,7 +122,7 @@ def episode_costs(
 
 def tune(
     law: str = "pd",
-    env_id: str = "RiserVessel3D-v0",
+    env_id: str = "RiserVessel3D-v1",
     seeds=(0,),
     steps: int = EPISODE_STEPS,
     verbose: bool = True,
@@ -181,13 +181,13 @@ def tune(
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--law", choices=LAWS, default="pd", help="the law whose PD gains are tuned")
-    parser.add_argument("--env", default="RiserVessel3D-v0", help="registered task id")
+    parser.add_argument("--env", default="RiserVessel3D-v1", help="registered task id")
     parser.add_argument(
         "--seeds", type=int, nargs="+", default=None, help="training seeds (default: 0 nominal, 0..15 random)"
     )
     parser.add_argument("--steps", type=int, default=EPISODE_STEPS, help="episode length [control steps]")
     args = parser.parse_args(argv)
-    seeds = args.seeds if args.seeds is not None else ((0,) if args.env == "RiserVessel3D-v0" else TRAINING_SEEDS)
+    seeds = args.seeds if args.seeds is not None else ((0,) if args.env == "RiserVessel3D-v1" else TRAINING_SEEDS)
     if any(s >= 1000 for s in seeds):
         parser.error("seeds 1000 and up are held out for evaluation")
     tune(args.law, args.env, seeds, args.steps)

@@ -26,7 +26,7 @@ import riser_gym  # noqa: F401  (registers the ids)
 from riser_gym.envs import RiserVesselVectorEnv
 from riser_gym.simulator import RiserSimulator
 
-ENV_ID = "RiserVessel3D-v0"
+ENV_ID = "RiserVessel3D-v1"
 #: A time limit never reached while timing (no resets inside the timed loops).
 NO_LIMIT = 10**9
 
@@ -144,8 +144,8 @@ def main() -> None:
             print(f"  {name:36s} {rate:10.0f}   x{rate / sync:6.1f}")
 
     if args.scores:
-        reference_scores("RiserVessel3D-v0", 1)
-        reference_scores("RiserVessel3DRandom-v0", 16)
+        reference_scores("RiserVessel3D-v1", 1)
+        reference_scores("RiserVessel3DRandom-v1", 16)
 
 
 if __name__ == "__main__":

@@ -1,13 +1,15 @@
 """Headline tables of the benchmark from evaluate.py's per-episode CSVs.
 
-    python results/aggregate.py results/RiserVessel3D-v0 results/RiserVessel3DRandom-v0
+    python results/aggregate.py results/RiserVessel3D-v1 results/RiserVessel3DRandom-v1
 
 A policy's score relative to the adaptive law is computed per episode, paired on the episode
 seed. For the baselines the 95% Student-t interval is over the held-out episodes. For agents
 trained with several seeds (run directories named ``..._s<seed>``) it is over the training
 seeds: each seed's mean over the episodes is one sample (on the deterministic nominal task the
 episodes are all alike, so the seeds are the only source of spread); the per-seed means are
-listed beside it. Writes ``results/headline.md`` and ``results/headline.json``.
+listed beside it. Writes ``results/headline.md`` and ``results/headline.json``, and the
+README's headline table (between its ``headline:table`` markers) from the JSON: the README
+is never edited by hand there (``tests/test_results.py`` checks that the two agree).
 """
 
 from __future__ import annotations
@@ -25,6 +27,25 @@ import numpy as np
 from agents.evaluation import t_quantile_975
 
 ORDER = ["zero", "pd", "sgn", "adaptive", "adaptive_pd"]
+ROOT = Path(__file__).resolve().parents[1]
+#: The README's names of the policies (group names of :func:`group_name`); others print as they are.
+LABELS = {
+    "zero": "zero control",
+    "pd": "tuned PD",
+    "sgn": "sgn law (58)-(61)",
+    "adaptive": "**adaptive law (14)-(21)**",
+    "adaptive_pd": "adaptive law + tuned PD",
+    "ppo plain": "PPO from scratch, 50k",
+    "sac plain": "SAC from scratch, 50k",
+    "sac residual": "residual SAC, 50k",
+    "ppo residual": "residual PPO, 50k",
+    "ppo residual 150k": "residual PPO, 150k",
+    "ppo residual lr3e-5 150k": "residual PPO, lr 3e-5, 150k",
+    "ppo residual smooth 150k": "residual PPO, smoothing 0.9, 150k",
+    "ppo residual on pd": "residual PPO on the tuned PD, 50k",
+    "ppo residual smooth on pd": "residual PPO on the tuned PD, smoothing 0.9, 50k",
+}
+README_MARKERS = ("<!-- headline:table -->", "<!-- /headline:table -->")
 
 
 def group_name(label: str) -> tuple[str, int | None]:
@@ -32,15 +53,60 @@ def group_name(label: str) -> tuple[str, int | None]:
     if not match:
         return label, None
     base = label[: match.start()]
-    base = re.sub(r"^RiserVessel3D(Random)?-v0_", "", base)
+    base = re.sub(r"^RiserVessel3D(Random)?-v\d+_", "", base)
     return base.replace("_", " "), int(match.group(1))
 
 
 def interval(values: np.ndarray) -> tuple[float, float]:
+    """Mean and 95% half-width; exactly 0 for identical samples (not a rounding residue)."""
+    values = np.asarray(values, dtype=float)
     mean = float(np.mean(values))
     if len(values) < 2:
         return mean, math.nan
+    if np.ptp(values) <= 1e-12 * max(abs(mean), 1e-300):
+        return mean, 0.0
     return mean, float(t_quantile_975(len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
+
+
+def _cell(entry: dict | None, reference: bool) -> str:
+    """One README cell: score, relative score with its interval, and the diverged episodes."""
+    if entry is None:
+        return "-"
+    score = f"{entry['score'][0]:.4g}"
+    if reference:
+        text = f"{score} (reference)"
+    else:
+        rel, half = 100 * entry["relative"][0], 100 * entry["relative"][1]
+        text = f"{score} ({rel:+.0f}%)" if half == 0 else f"{score} ({rel:+.0f}% ± {half:.0f}%)"
+    if entry["diverged"]:
+        text += f", **{entry['diverged']}/{entry['episodes']} diverged**"
+    return text
+
+
+def readme_table(headline: dict) -> str:
+    """The README's headline table (one column per task) from ``results/headline.json``."""
+    envs = list(headline)
+    names = list(dict.fromkeys(n for env in envs for n in headline[env]))
+    known = list(LABELS)
+    names = [n for n in known if n in names] + sorted(n for n in names if n not in known)
+    lines = [
+        "| policy | " + " | ".join(f"`{env}` score (vs adaptive)" for env in envs) + " |",
+        "|---|" + "---|" * len(envs),
+    ]
+    for n in names:
+        cells = [_cell(headline[env].get(n), n == "adaptive") for env in envs]
+        lines.append(f"| {LABELS.get(n, n)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_readme_table(headline: dict, readme: Path = ROOT / "README.md") -> None:
+    text = readme.read_text()
+    start, end = README_MARKERS
+    if start not in text or end not in text:
+        raise SystemExit(f"aggregate.py: error: {readme} lacks the markers {start} ... {end}")
+    head, rest = text.split(start, 1)
+    _, tail = rest.split(end, 1)
+    readme.write_text(f"{head}{start}\n{readme_table(headline)}\n{end}{tail}")
 
 
 def aggregate(eval_dir: Path) -> dict:
@@ -103,8 +169,9 @@ def main(dirs: list[str]) -> None:
                 f"{e['diverged']}/{e['episodes']} |"
             )
         tables.append("\n".join(lines))
-    Path("results/headline.md").write_text("\n\n".join(tables) + "\n")
-    Path("results/headline.json").write_text(json.dumps(everything, indent=1))
+    (ROOT / "results/headline.md").write_text("\n\n".join(tables) + "\n")
+    (ROOT / "results/headline.json").write_text(json.dumps(everything, indent=1))
+    write_readme_table(json.loads((ROOT / "results/headline.json").read_text()))
     print("\n\n".join(tables))
 
 

@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Rebuild every table and plot of results/ from the committed models (deterministic: the same
-# numbers to the last digit). A few minutes on the 2-core machine.
+# numbers to the last digit), and the README's headline table from results/headline.json.
+# A few minutes on the 2-core machine. Models trained on an earlier task version (their
+# directory names say which) are scored on the current one.
 set -euo pipefail
 baselines=(zero pd sgn adaptive adaptive_pd)
-for env in RiserVessel3D-v0 RiserVessel3DRandom-v0; do
-  python evaluate.py --env "$env" --policies "${baselines[@]}" results/models/"$env"_* \
-    --episodes 20 --seed 20000 --trace zero pd adaptive results/models/"$env"_ppo_residual_s0 \
+version=v1
+for task in RiserVessel3D RiserVessel3DRandom; do
+  env="$task-$version"
+  python evaluate.py --env "$env" --policies "${baselines[@]}" results/models/"$task"-v*_* \
+    --episodes 20 --seed 20000 --trace zero pd adaptive results/models/"$task"-v*_ppo_residual_s0 \
     --out results/"$env"
 done
-python results/aggregate.py results/RiserVessel3D-v0 results/RiserVessel3DRandom-v0
+python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version

@@ -1,7 +1,8 @@
 """Registration of the riser-vessel environments with Gymnasium.
 
-Called on ``import riser_gym``; ``gym.make("riser_gym:RiserVessel3D-v0")`` imports the
-package first and so also works in a fresh process. Every kwarg is JSON-safe (names and
+Called on ``import riser_gym``; ``gym.make("riser_gym:RiserVessel3D-v1")`` imports the
+package first and so also works in a fresh process. The ``-v0`` ids (which scored a crashed
+episode on its partial sum) are gone; ``CHANGELOG.md`` says what changed. Every kwarg is JSON-safe (names and
 numbers), so specs survive pickling and subprocesses.
 """
 
@@ -11,14 +12,15 @@ import gymnasium as gym
 
 __all__ = ["ENV_IDS", "register_envs"]
 
-#: Default episode: 100 s at the default control period of 0.1 s.
+#: Default episode: 100 s at the default control period of 0.1 s (also the horizon a crash is
+#: charged to, :data:`riser_gym.envs.task.DEFAULT_EPISODE_STEPS`).
 MAX_EPISODE_STEPS = 1000
 #: Sensor noise of the random task: laser displacement sensors [m] and inclinometers [rad].
 RANDOM_TASK_NOISE = {"displacement_noise": 1e-3, "slope_noise": 1e-5}
 
 ENV_IDS = {
-    "RiserVessel3D-v0": {},
-    "RiserVessel3DRandom-v0": {"domain_randomization": True, **RANDOM_TASK_NOISE},
+    "RiserVessel3D-v1": {},
+    "RiserVessel3DRandom-v1": {"domain_randomization": True, **RANDOM_TASK_NOISE},
 }
 
 

@@ -25,7 +25,7 @@ search:
 grid:
   algo: [ppo, sac]
 train:
-  env: RiserVessel3D-v0
+  env: RiserVessel3D-v1
   residual: true
   seed: 0
   timesteps: 20000

@@ -11,7 +11,7 @@ name: results
 out: runs/sweeps/results
 # tuned: runs/sweeps/residual_search/best_config.json
 grid:
-  env: [RiserVessel3D-v0, RiserVessel3DRandom-v0]
+  env: [RiserVessel3D-v1, RiserVessel3DRandom-v1]
   algo: [ppo, sac]
   residual: [false, true]
   seed: [0, 1, 2]

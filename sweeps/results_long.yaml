@@ -6,7 +6,7 @@
 name: results_long
 out: runs/sweeps/results_long
 grid:
-  env: [RiserVessel3D-v0]
+  env: [RiserVessel3D-v1]
   algo: [ppo]
   residual: [true]
   seed: [0, 1, 2]

@@ -5,7 +5,7 @@
 name: results_long_lr3e-5
 out: runs/sweeps/results_long_lr3e-5
 grid:
-  env: [RiserVessel3D-v0]
+  env: [RiserVessel3D-v1]
   algo: [ppo]
   residual: [true]
   seed: [0, 1, 2]

@@ -5,7 +5,7 @@
 name: results_pd_base
 out: runs/sweeps/results_pd_base
 grid:
-  env: [RiserVessel3D-v0, RiserVessel3DRandom-v0]
+  env: [RiserVessel3D-v1, RiserVessel3DRandom-v1]
   algo: [ppo]
   residual: [true]
   smoothing: [0.0, 0.9]

@@ -6,7 +6,7 @@
 name: results_random_smooth
 out: runs/sweeps/results_random_smooth
 grid:
-  env: [RiserVessel3DRandom-v0]
+  env: [RiserVessel3DRandom-v1]
   algo: [ppo]
   residual: [true]
   seed: [0, 1, 2]

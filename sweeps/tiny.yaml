@@ -7,7 +7,7 @@ out: runs/sweeps/tiny
 grid:
   algo: [ppo, sac]
 train:
-  env: RiserVessel3D-v0
+  env: RiserVessel3D-v1
   residual: true
   seed: 0
   timesteps: 256

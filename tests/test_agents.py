@@ -12,7 +12,7 @@ import train
 from agents.factory import ALGORITHM_CLASSES, make_vec_env
 from agents.residual import ResidualVecEnv
 
-ENV = "RiserVessel3D-v0"
+ENV = "RiserVessel3D-v1"
 SHORT = {"max_episode_steps": 30}  # short episodes: the rollouts below cross autoresets
 
 

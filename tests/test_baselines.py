@@ -167,7 +167,7 @@ def test_adaptive_pd_episode_start_resets_its_adaptive_state():
     np.testing.assert_array_equal(controller.disturbance_bound_estimate[0], gains.disturbance_initial)
 
 
-@pytest.mark.parametrize(("env_id", "preset"), [("RiserVessel3D-v0", "nominal"), ("RiserVessel3DRandom-v0", "random")])
+@pytest.mark.parametrize(("env_id", "preset"), [("RiserVessel3D-v1", "nominal"), ("RiserVessel3DRandom-v1", "random")])
 def test_from_env_takes_the_task_preset(env_id, preset):
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
@@ -300,7 +300,7 @@ def test_other_bad_parameters_raise():
 def _make_env(**kwargs):
     import riser_gym  # noqa: F401  (registers the ids)
 
-    return gym.make("RiserVessel3D-v0", **kwargs)
+    return gym.make("RiserVessel3D-v1", **kwargs)
 
 
 @pytest.mark.parametrize("policy_class", ALL_POLICIES)
@@ -349,7 +349,7 @@ def test_baselines_rank_on_the_nominal_task():
     # alone (README, "Baselines"): the adaptive law's own velocity gain 2 kappa = 4e6 N s/m on
     # p, q is above the tuned PD's 2.7e6, and a PD term can only add to it.
     scores = {
-        policy_class: float(_episode_scores(policy_class, "RiserVessel3D-v0", range(1))[0])
+        policy_class: float(_episode_scores(policy_class, "RiserVessel3D-v1", range(1))[0])
         for policy_class in (AdaptivePDController, PDController, AdaptiveRobustController, ZeroController)
     }
     assert scores[PDController] < scores[AdaptiveRobustController] < scores[ZeroController]
@@ -358,8 +358,8 @@ def test_baselines_rank_on_the_nominal_task():
 
 def test_tuned_pd_beats_zero_control_on_random_training_seeds():
     seeds = range(4)  # training seeds (the search's 0..15), never the held-out 1000+
-    pd = _episode_scores(PDController, "RiserVessel3DRandom-v0", seeds)
-    zero = _episode_scores(ZeroController, "RiserVessel3DRandom-v0", seeds)
+    pd = _episode_scores(PDController, "RiserVessel3DRandom-v1", seeds)
+    zero = _episode_scores(ZeroController, "RiserVessel3DRandom-v1", seeds)
     assert pd.mean() < zero.mean()
 
 

@@ -27,7 +27,7 @@ from riser_gym.measurements import (
 from riser_gym.params import RiserParams
 
 ENV_IDS = sorted(riser_gym.ENV_IDS)
-PARTS = ("displacement_cost", "effort_cost", "rate_cost")
+PARTS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
 
 
 def _actions(seed: int, n: int, shape=(3,)) -> np.ndarray:
@@ -55,7 +55,7 @@ def test_every_id_makes_single_and_vector_envs(env_id):
 def test_registration_in_a_fresh_process_and_lazy_imports():
     code = (
         "import sys, gymnasium as gym\n"
-        "env = gym.make('riser_gym:RiserVessel3DRandom-v0')\n"
+        "env = gym.make('riser_gym:RiserVessel3DRandom-v1')\n"
         "env.reset(seed=0); env.step(env.action_space.sample())\n"
         "heavy = [m for m in ('matplotlib', 'stable_baselines3', 'torch') if m in sys.modules]\n"
         "assert not heavy, heavy\n"
@@ -102,7 +102,7 @@ def test_same_seed_same_rollout(env_id):
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(first_a, first_b)
     c, first_c = _rollout(gym.make(env_id), 4, actions)
-    if env_id == "RiserVessel3DRandom-v0":
+    if env_id == "RiserVessel3DRandom-v1":
         assert not np.array_equal(first_a, first_c)  # another seed, another plant
     else:
         np.testing.assert_array_equal(a, c)  # the nominal task has no randomness
@@ -133,11 +133,11 @@ def _assert_info_equal(info_a: dict, info_b: dict, keys=INFO_KEYS):
             np.testing.assert_array_equal(a, b, err_msg=key)
 
 
-@pytest.mark.parametrize(("env_id", "num_envs"), [(i, 3) for i in ENV_IDS] + [("RiserVessel3DRandom-v0", 9)])
+@pytest.mark.parametrize(("env_id", "num_envs"), [(i, 3) for i in ENV_IDS] + [("RiserVessel3DRandom-v1", 9)])
 def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs):
     # a low displacement limit makes some random episodes (of top offsets up to 10 m) terminate,
     # the time limit truncates the rest; 9 envs run the simulator's multi-threaded kernel
-    random_task = env_id == "RiserVessel3DRandom-v0"
+    random_task = env_id == "RiserVessel3DRandom-v1"
     kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if random_task else 50.0)
     native = gym.make_vec(env_id, num_envs=num_envs, **kwargs)
     sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", **kwargs)
@@ -159,8 +159,8 @@ def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs):
 
 
 def test_vector_env_partial_reset_matches_sync_vector_env():
-    native = gym.make_vec("RiserVessel3DRandom-v0", num_envs=3)
-    sync = gym.make_vec("RiserVessel3DRandom-v0", num_envs=3, vectorization_mode="sync")
+    native = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3)
+    sync = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, vectorization_mode="sync")
     obs, _ = native.reset(seed=0)
     np.testing.assert_array_equal(obs, sync.reset(seed=0)[0])
     for actions in _actions(0, 3, (3, 3)):
@@ -185,7 +185,7 @@ def test_sb3_adapter_matches_dummy_vec_env(env_id):
 
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
-    kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if env_id == "RiserVessel3DRandom-v0" else 50.0)
+    kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if env_id == "RiserVessel3DRandom-v1" else 50.0)
     adapter = make_sb3_vec_env(env_id, num_envs=3, **kwargs)
     dummy = DummyVecEnv([lambda: gym.make(env_id, **kwargs) for _ in range(3)])
     adapter.seed(21)
@@ -309,7 +309,7 @@ def test_domain_randomization_draws_inside_the_ranges():
 
 
 def test_time_limit_truncates_and_nothing_terminates_on_the_nominal_task():
-    env = gym.make("RiserVessel3D-v0")
+    env = gym.make("RiserVessel3D-v1")
     env.reset(seed=0)
     action = np.zeros(3, dtype=np.float32)
     for step in range(1, 1001):
@@ -334,7 +334,70 @@ def test_non_finite_state_terminates_with_a_finite_observation():
     obs, reward, terminated, _, info = env.step(np.zeros(3, dtype=np.float32))
     assert terminated is True and info["termination_reason"] == "non_finite_state"
     assert env.observation_space.contains(obs) and np.isfinite(reward)
-    assert info["displacement_cost"] == pytest.approx(env.config.displacement_weight * 50.0**2)
+    limit_cost = env.config.displacement_weight * 50.0**2
+    assert info["displacement_cost"] == pytest.approx(limit_cost)
+    assert info["termination_cost"] == pytest.approx(limit_cost * 999)
+    assert reward == pytest.approx(-sum(info[p] for p in PARTS), rel=1e-12)
+
+
+def _crash_score(push, env_id="RiserVessel3D-v1"):
+    """Total cost and length of one episode under the open-loop force ``push(t)``."""
+    env = gym.make(env_id)
+    env.reset(seed=0)
+    total, infos = 0.0, []
+    for k in range(1000):
+        _, reward, terminated, truncated, info = env.step(np.asarray(push(0.1 * k), dtype=np.float32))
+        total -= reward
+        infos.append(info)
+        if terminated or truncated:
+            break
+    return total, k + 1, infos
+
+
+def test_crashing_never_pays_and_crashing_sooner_costs_more():
+    zero, zero_steps, _ = _crash_score(lambda t: np.zeros(3))
+    fast, fast_steps, fast_infos = _crash_score(lambda t: np.ones(3))  # full thrust: the limit in ~14 s
+    # bang-bang at 30% thrust in resonance with the vessel's swing (0.1753 rad/s): the limit in ~70 s
+    slow, slow_steps, slow_infos = _crash_score(lambda t: [0.3 * np.sign(np.sin(0.1753 * t)), 0, 0])
+    assert zero_steps == 1000
+    assert fast_steps < slow_steps < 1000
+    for steps, infos in ((fast_steps, fast_infos), (slow_steps, slow_infos)):
+        last = infos[-1]
+        assert last["termination_reason"] == "displacement_limit"
+        assert last["max_displacement"] > 50.0
+        assert all(info["termination_cost"] == 0.0 for info in infos[:-1])
+        assert last["displacement_cost"] == pytest.approx(25.0)
+        assert last["termination_cost"] == pytest.approx(25.0 * (1000 - steps))
+    assert zero < slow < fast
+    assert slow >= 25.0 * (1001 - slow_steps) and fast >= 25.0 * (1001 - fast_steps)
+
+
+def test_a_crash_is_charged_to_horizon_steps_alike_in_every_front_end():
+    limit = 2.0  # the nominal initial shape (10 m at the top) is beyond it at once
+    cost = 0.01 * limit**2
+    for horizon, kwargs in ((1000, {}), (300, {"horizon_steps": 300})):
+        vec = RiserVesselVectorEnv(num_envs=2, max_episode_steps=300, displacement_limit=limit, **kwargs)
+        vec.reset(seed=0)
+        _, reward, terminated, _, info = vec.step(np.zeros((2, 3), dtype=np.float32))
+        assert terminated.all()
+        np.testing.assert_allclose(info["termination_cost"], cost * (horizon - 1))
+        np.testing.assert_allclose(reward, -cost * horizon)
+        env = gym.make("RiserVessel3D-v1", max_episode_steps=300, displacement_limit=limit, **kwargs)
+        env.reset(seed=0)
+        _, single_reward, terminated, _, info = env.step(np.zeros(3, dtype=np.float32))
+        assert terminated and single_reward == reward[0]
+    with pytest.raises(ValueError, match="horizon_steps"):
+        RiserVesselEnv(horizon_steps=0)
+
+
+def test_a_blow_up_within_one_period_costs_no_more_than_the_limit():
+    # 1e12 N on the vessel for 0.1 s throws it kilometres: the step's cost is the limit's, not 1e100
+    env = RiserVesselEnv(force_limits=(1e12, 1e12, 1e12))
+    env.reset(seed=0)
+    _, reward, terminated, _, info = env.step(np.ones(3, dtype=np.float32))
+    assert terminated and np.isfinite(reward)
+    assert info["displacement_cost"] == pytest.approx(25.0)
+    assert reward == pytest.approx(-(25.0 * 1000 + info["effort_cost"]))
 
 
 def test_render_draws_the_riser():

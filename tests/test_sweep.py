@@ -27,7 +27,7 @@ def _spec(name: str, **extra) -> dict:
         "name": name,
         "grid": {"algo": ["ppo", "sac"]},
         "train": {
-            "env": "RiserVessel3D-v0", "residual": True, "seed": 0, "timesteps": 256, "n_envs": 2,
+            "env": "RiserVessel3D-v1", "residual": True, "seed": 0, "timesteps": 256, "n_envs": 2,
             "eval_freq": 128, "eval_episodes": 2, "checkpoint_freq": 128, "env_kwargs": {"max_episode_steps": 30},
             "hp": {"ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 2},
                    "sac": {"learning_starts": 64, "batch_size": 64, "buffer_size": 2000}},
@@ -63,17 +63,17 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
     assert len(trials) == 2 * 2 * 2 * 3
     names = [t["name"] for t in trials]
     assert len(set(names)) == len(names)
-    assert names[:4] == ["RiserVessel3D-v0_ppo_plain_s0", "RiserVessel3D-v0_ppo_plain_s1",
-                         "RiserVessel3D-v0_ppo_plain_s2", "RiserVessel3D-v0_ppo_residual_s0"]  # fmt: skip
+    assert names[:4] == ["RiserVessel3D-v1_ppo_plain_s0", "RiserVessel3D-v1_ppo_plain_s1",
+                         "RiserVessel3D-v1_ppo_plain_s2", "RiserVessel3D-v1_ppo_residual_s0"]  # fmt: skip
     assert names == [t["name"] for t in sweep.expand_trials(results, "/tmp/never")]  # deterministic
     last = trials[-1]
-    assert last["dir"] == "/tmp/never/RiserVessel3DRandom-v0_sac_residual_s2"
+    assert last["dir"] == "/tmp/never/RiserVessel3DRandom-v1_sac_residual_s2"
     assert last["evaluate"] == {"policies": ["zero", "pd", "sgn", "adaptive", "adaptive_pd"], "episodes": 20,
                                 "seed": 20000,
                                 "no_plots": False, "env_kwargs": {}}  # fmt: skip
     args = train.parse_args(sweep.train_argv(last["train"], last["hp"], Path(last["dir"])))
     assert (args.algo, args.env, args.residual, args.seed, args.timesteps, args.n_envs) == (
-        "sac", "RiserVessel3DRandom-v0", True, 2, 50_000, 8)  # fmt: skip
+        "sac", "RiserVessel3DRandom-v1", True, 2, 50_000, 8)  # fmt: skip
     for name in (
         "tiny.yaml",
         "residual_search.yaml",

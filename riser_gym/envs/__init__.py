@@ -1,6 +1,6 @@
 """Gymnasium environments of the riser-vessel control task.
 
-* :class:`RiserVesselEnv`: the single env (``gym.make("RiserVessel3D-v0")``).
+* :class:`RiserVesselEnv`: the single env (``gym.make("RiserVessel3D-v1")``).
 * :class:`RiserVesselVectorEnv`: the native vector env (``gym.make_vec(id, num_envs=n)``).
 * :class:`riser_gym.envs.sb3.RiserVesselSB3VecEnv`: the SB3 ``VecEnv`` adapter (import the
   module explicitly; it imports stable-baselines3).

@@ -62,7 +62,7 @@ class RiserVesselEnv(gym.Env):
     :attr:`displacement_field` for analysis and rendering.
 
     ## Rewards
-    ``reward = -(displacement_cost + effort_cost + rate_cost)`` per step, with
+    ``reward = -(displacement_cost + effort_cost + rate_cost + termination_cost)`` per step, with
     ``displacement_cost = displacement_weight * (1/l) int (p^2 + q^2 + r^2) ds`` (trapezoidal
     over the nodes, the mean-square displacement of the whole riser, all directions alike),
     ``effort_cost = effort_weight * |a|^2`` and ``rate_cost = rate_weight * |a - a_prev|^2``
@@ -72,6 +72,8 @@ class RiserVesselEnv(gym.Env):
     one step at the paper's initial shape (100 m^2) costs 1, as does a change of the command
     by 1 MN on one horizontal axis between steps (``0.1 * 1e7 N``; the sgn law's chattering
     is +-1.4e5 N), while holding full force on all three axes costs 0.3 per step.
+    ``termination_cost`` is zero except on a terminating step (Episode End): a crash is charged
+    in full, so that crashing never pays.
 
     ## Starting State
     Nominal: the paper's ``p = q = r = 10 s / l`` m at rest, with the paper's parameters,
@@ -82,20 +84,27 @@ class RiserVesselEnv(gym.Env):
     ## Episode End
     ``terminated`` when the state becomes non-finite or any node is further than
     ``displacement_limit`` (50 m) from rest in any direction; ``info["termination_reason"]``
-    is then ``"non_finite_state"`` or ``"displacement_limit"`` (else ``""``). After a
-    non-finite state the displacement cost is that of the limit, ``displacement_weight *
-    displacement_limit^2``. ``truncated`` at the time limit (1000 steps = 100 s by
+    is then ``"non_finite_state"`` or ``"displacement_limit"`` (else ``""``). The terminating
+    step's displacement cost is that of the limit, ``displacement_weight * displacement_limit^2``
+    (25 by default), and its ``termination_cost`` charges the same for every step left to the
+    time limit (``horizon_steps``, default 1000): a crash at step ``k`` costs at least
+    ``25 * (1001 - k)``, more than zero control's whole episode (236 on the nominal task), and
+    crashing sooner costs more. ``truncated`` at the time limit (1000 steps = 100 s by
     registration; Gymnasium's ``TimeLimit``).
 
     ## Arguments
-    ``gym.make("RiserVessel3D-v0", control_dt=0.1, n_elements=100, domain_randomization=False,
+    ``gym.make("RiserVessel3D-v1", control_dt=0.1, n_elements=100, domain_randomization=False,
     displacement_noise=0.0, slope_noise=0.0, vessel_disturbance="paper", distributed_load="current",
     displacement_weight=0.01, effort_weight=0.1, rate_weight=100.0, displacement_limit=50.0,
-    force_limits=(1e7, 1e7, 2e6), render_mode=None)``; see :class:`TaskConfig`.
-    ``RiserVessel3DRandom-v0`` is the same with ``domain_randomization=True`` and
+    force_limits=(1e7, 1e7, 2e6), horizon_steps=None, render_mode=None)``; see :class:`TaskConfig`.
+    ``RiserVessel3DRandom-v1`` is the same with ``domain_randomization=True`` and
     Gaussian sensor noise ``displacement_noise=1e-3`` (m), ``slope_noise=1e-5`` (rad).
 
     ## Version History
+    * v1: a crash (displacement limit or non-finite state) is charged the limit cost for every
+      step left to the time limit (``info["termination_cost"]``), so a partial episode never
+      scores better than a full one; the terminating step's displacement cost is capped at the
+      limit's. Episodes that do not crash score exactly as in v0.
     * v0: initial version.
     """
 
@@ -160,6 +169,7 @@ def _scalar_info(info: dict) -> dict:
         "displacement_cost": float(info["displacement_cost"][0]),
         "effort_cost": float(info["effort_cost"][0]),
         "rate_cost": float(info["rate_cost"][0]),
+        "termination_cost": float(info["termination_cost"][0]),
         "mean_square_displacement": float(info["mean_square_displacement"][0]),
         "max_displacement": float(info["max_displacement"][0]),
         "top_displacement": info["top_displacement"][0].copy(),

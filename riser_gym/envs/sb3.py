@@ -140,7 +140,7 @@ def _info_list(info: dict, rows) -> list[dict]:
     return [dict(zip(names, values, strict=True)) for values in zip(*columns, strict=True)]
 
 
-def make_sb3_vec_env(env_id: str = "RiserVessel3D-v0", num_envs: int = 1, **kwargs: Any) -> RiserVesselSB3VecEnv:
+def make_sb3_vec_env(env_id: str = "RiserVessel3D-v1", num_envs: int = 1, **kwargs: Any) -> RiserVesselSB3VecEnv:
     """The SB3 adapter for a registered id, with its registered kwargs and time limit."""
     spec = gym.spec(env_id.split(":")[-1])
     options = {**spec.kwargs, **kwargs}

@@ -15,6 +15,13 @@ Per control period ``control_dt`` the force ``F = a * limits`` (action ``a`` cli
 
 at the end of the period (trapezoidal rule over the nodes; the first step of an episode has
 no previous command and no rate term); ``reward = -cost``.
+
+A physical end (a node beyond ``displacement_limit``, or a non-finite state) ends the episode
+but not its bill: the terminating step's displacement cost is the limit's,
+``w_x * displacement_limit^2``, and its ``termination_cost`` charges that again for every step
+left to the episode's time limit (:attr:`TaskConfig.horizon`). A crash then costs at least as
+much as sitting at the limit until the time limit, so crashing never pays and crashing sooner
+costs more; the episode's total cost stays comparable with full-length episodes.
 """
 
 from __future__ import annotations
@@ -30,12 +37,17 @@ from riser_gym.envs import _boundary
 from riser_gym.envs.randomization import DomainRandomization
 from riser_gym.measurements import OBSERVATION_SIZE, ForceLimits, ObservationScales
 from riser_gym.params import RiserParams
+from riser_gym.registration import MAX_EPISODE_STEPS
 from riser_gym.simulator import RiserSimulator
 
-__all__ = ["INFO_KEYS", "TaskConfig", "RiserTask"]
+__all__ = ["DEFAULT_EPISODE_STEPS", "INFO_KEYS", "TaskConfig", "RiserTask"]
+
+#: The horizon a crash is charged to by default: the registered time limit (100 s at 0.1 s).
+DEFAULT_EPISODE_STEPS = MAX_EPISODE_STEPS
 
 #: Keys of every step's and reset's ``info`` (the same at reset, with zero costs and force):
-#: the three cost parts; ``mean_square_displacement`` [m^2] and ``max_displacement`` [m] (the
+#: the four cost parts (``termination_cost`` is zero except on a terminating step);
+#: ``mean_square_displacement`` [m^2] and ``max_displacement`` [m] (the
 #: largest ``|p|, |q|, |r|`` over the nodes) of the whole riser; the exact, noise-free
 #: ``top_displacement`` [m] and ``top_slope`` ``(3,)`` (for analysis: the agent observes only
 #: the sampled, noisy ones); ``time`` [s]; the applied ``force`` ``(3,)`` [N]; and
@@ -44,6 +56,7 @@ INFO_KEYS = (
     "displacement_cost",
     "effort_cost",
     "rate_cost",
+    "termination_cost",
     "mean_square_displacement",
     "max_displacement",
     "top_displacement",
@@ -92,10 +105,17 @@ class TaskConfig:
             step, which has no previous command). The defaults make the paper's adaptive law
             beat zero control and charge the sgn law's chattering (README, "Environments").
         displacement_limit: an episode terminates when any node is further than this [m] from
-            rest in any direction.
+            rest in any direction; the terminating step, and every step left to the time limit,
+            costs ``displacement_weight * displacement_limit^2`` (module docstring).
         force_limits: ``(u, v, w)`` [N], the force of a unit action per axis.
         max_episode_steps: truncate after this many steps (``None``: never; the single env
             leaves this to Gymnasium's ``TimeLimit``).
+        horizon_steps: the episode length [steps] a crash is charged to: a crash at step ``k``
+            also costs the limit cost for each of the ``horizon_steps - k`` steps left.
+            ``None``: :data:`DEFAULT_EPISODE_STEPS`, the registered time limit. It is a task
+            parameter, not read from the time limit, so that every front end charges alike (the
+            single env cannot see the ``TimeLimit`` that ``gym.make`` wraps around it): with
+            another ``max_episode_steps``, pass the same ``horizon_steps``.
     """
 
     control_dt: float = 0.1
@@ -111,6 +131,7 @@ class TaskConfig:
     displacement_limit: float = 50.0
     force_limits: tuple[float, float, float] = (ForceLimits.u, ForceLimits.v, ForceLimits.w)
     max_episode_steps: int | None = None
+    horizon_steps: int | None = None
     randomization: DomainRandomization = field(default_factory=DomainRandomization)
     scales: ObservationScales = field(default_factory=ObservationScales)
 
@@ -142,6 +163,14 @@ class TaskConfig:
         if self.max_episode_steps is not None:
             steps = _number("max_episode_steps", self.max_episode_steps, low=1, strict=False, integer=True)
             object.__setattr__(self, "max_episode_steps", steps)
+        if self.horizon_steps is not None:
+            steps = _number("horizon_steps", self.horizon_steps, low=1, strict=False, integer=True)
+            object.__setattr__(self, "horizon_steps", steps)
+
+    @property
+    def horizon(self) -> int:
+        """The episode length [steps] a crash is charged to (``horizon_steps``)."""
+        return self.horizon_steps or DEFAULT_EPISODE_STEPS
 
     @property
     def limits(self) -> ForceLimits:
@@ -285,6 +314,7 @@ class RiserTask:
             "displacement_cost": np.zeros(k),
             "effort_cost": np.zeros(k),
             "rate_cost": np.zeros(k),
+            "termination_cost": np.zeros(k),
             "mean_square_displacement": costs[ids, 3],
             "max_displacement": max_abs[ids],
             "top_displacement": top[ids, :3],
@@ -328,19 +358,21 @@ class RiserTask:
         observation, costs, max_abs, top = self._observe_and_score(active, noise, action)
         displacement_cost, effort_cost, rate_cost, mean_square = costs.T
         finite = self.sim.finite
-        beyond = max_abs > config.displacement_limit
-        terminated = beyond
+        beyond = (max_abs > config.displacement_limit) & finite
+        terminated = beyond | ~finite
         reason = np.full(self.num_envs, NOT_TERMINATED, dtype=object)
-        if not finite.all():
-            displacement_cost = np.where(finite, displacement_cost, self._limit_cost)
-            mean_square = np.where(finite, mean_square, np.nan)
-            beyond = beyond & finite
-            terminated = beyond | ~finite
+        self.elapsed_steps += 1
+        termination_cost = np.zeros(self.num_envs)
         if terminated.any():
             reason[beyond] = DISPLACEMENT_LIMIT
             reason[~finite] = NON_FINITE
-        reward = -(displacement_cost + effort_cost + rate_cost)
-        self.elapsed_steps += 1
+            # the limit's cost for this step (capped: a blow-up within one period is no worse
+            # than reaching the limit) and for every step left to the time limit
+            displacement_cost = np.where(terminated, self._limit_cost, displacement_cost)
+            mean_square = np.where(finite, mean_square, np.nan)
+            remaining = np.maximum(config.horizon - self.elapsed_steps, 0)
+            termination_cost = np.where(terminated, self._limit_cost * remaining, 0.0)
+        reward = -(displacement_cost + effort_cost + rate_cost + termination_cost)
         if config.max_episode_steps is None:
             truncated = np.zeros(self.num_envs, dtype=bool)
         else:
@@ -349,6 +381,7 @@ class RiserTask:
             "displacement_cost": displacement_cost,
             "effort_cost": effort_cost,
             "rate_cost": rate_cost,
+            "termination_cost": termination_cost,
             "mean_square_displacement": mean_square,
             "max_displacement": max_abs,
             "top_displacement": top[:, :3],
