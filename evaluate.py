@@ -31,7 +31,8 @@ def parse_args(argv=None) -> argparse.Namespace:
         "--policies",
         nargs="+",
         default=["zero", "pd", "sgn", "adaptive"],
-        help="baseline names (zero, pd, sgn, adaptive) and/or train.py run directories",
+        help="baseline names (zero, pd, sgn, adaptive, adaptive_pd, lqg, adaptive_kf, sgn_kf, pd_kf) "
+        "and/or train.py run directories",
     )
     parser.add_argument("--episodes", type=int, default=10, help="episodes per policy (default: 10)")
     parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode (default: 1000)")

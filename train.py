@@ -23,6 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
+#: Baselines a residual agent can correct (``agents.factory.POLICY_NAMES``; kept here so that
+#: ``--help`` needs no heavy import).
+BASE_NAMES = ["adaptive", "adaptive_pd", "pd", "sgn", "zero", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
+
 DEFAULT_EVAL_SEED = 10_000  # evaluation seeds seed..seed+k never overlap training seeds (< 10_000)
 
 
@@ -44,12 +48,19 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         default=None,
         help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
     )
-    parser.add_argument("--base", default="adaptive", choices=["adaptive", "adaptive_pd", "pd", "sgn", "zero"],
+    parser.add_argument("--base", default="adaptive", choices=BASE_NAMES,
                         help="the baseline the residual corrects (default: adaptive, the paper's law)")  # fmt: skip
     parser.add_argument("--smoothing", type=float, default=0.0,
                         help="low-pass factor in [0, 1) of the residual correction (default: 0, none)")  # fmt: skip
     parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
                         help="running normalisation of the agent's observations (default: off)")  # fmt: skip
+    parser.add_argument("--normalize-reward", action=argparse.BooleanOptionalAction, default=False,
+                        help="scale the reward by a running estimate of the return's std while training "
+                             "(VecNormalize); evaluation always scores the raw reward (default: off)")  # fmt: skip
+    parser.add_argument("--zero-init", action=argparse.BooleanOptionalAction, default=None,
+                        help="zero the action head, so that the untrained agent's action is 0: the base law for a "
+                             "residual agent, zero control (which never crashes) from scratch "
+                             "(default: on for residual agents, off from scratch)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
@@ -113,7 +124,9 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
     return {
         "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
-        "history": args.history, "normalize": args.normalize, "smoothing": args.smoothing, "base": args.base,
+        "history": args.history, "normalize": args.normalize, "normalize_reward": args.normalize_reward,
+        "zero_init": args.residual if args.zero_init is None else args.zero_init,
+        "smoothing": args.smoothing, "base": args.base,
         "timesteps": args.timesteps, "seed": args.seed,
         "n_envs": args.n_envs,
         "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
@@ -183,7 +196,7 @@ def make_callbacks(config: dict, run_dir: Path):
                                 smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
                                 **kwargs)  # fmt: skip
             training_norm = self.model.get_vec_normalize_env()
-            if training_norm is not None:  # evaluate with the statistics learnt so far, frozen
+            if training_norm is not None and config["normalize"]:  # evaluate with the statistics learnt so far
                 eval_norm = unwrap_vec_normalize(venv)
                 eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
                 eval_norm.training = False
@@ -226,6 +239,8 @@ def train(config: dict, resume: bool = False) -> Path:
     stats = run_dir / "checkpoints" / f"rl_model_vecnormalize_{done_steps}_steps.pkl"
     venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
                         alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
+                        normalize_reward=config.get("normalize_reward", False),
+                        gamma=config["hyperparameters"].get("gamma", 0.99),
                         smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
                         normalize_stats=stats if checkpoint is not None and stats.exists() else None)  # fmt: skip
     norm = unwrap_vec_normalize(venv)
@@ -243,7 +258,7 @@ def train(config: dict, resume: bool = False) -> Path:
         if resume:
             print(f"no checkpoint in {run_dir}: starting from scratch")
         model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(run_dir / "tb"),
-                           zero_init=config["residual"])  # fmt: skip
+                           zero_init=config.get("zero_init", config["residual"]))  # fmt: skip
         config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
         (run_dir / "config.json").write_text(json.dumps(config, indent=1))
     remaining = config["timesteps"] - model.num_timesteps

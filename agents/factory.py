@@ -16,6 +16,8 @@ from agents.residual import ResidualVecEnv
 from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
 from baselines.adaptive_pd import AdaptivePDController
 from baselines.classical import PDController, ZeroController
+from baselines.estimated_rates import AdaptiveKFController, PDKFController, SgnKFController
+from baselines.lqg import LQGController
 
 __all__ = [
     "ALGORITHM_CLASSES",
@@ -35,6 +37,10 @@ POLICY_NAMES = {
     "sgn": SgnAdaptiveController,
     "adaptive": AdaptiveRobustController,
     "adaptive_pd": AdaptivePDController,
+    "lqg": LQGController,
+    "adaptive_kf": AdaptiveKFController,
+    "sgn_kf": SgnKFController,
+    "pd_kf": PDKFController,
 }
 
 
@@ -58,6 +64,8 @@ def make_vec_env(
     smoothing: float = 0.0,
     normalize_stats: str | Path | None = None,
     base: str = "adaptive",
+    normalize_reward: bool = False,
+    gamma: float = 0.99,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -67,7 +75,9 @@ def make_vec_env(
 
     ``normalize_stats``: a saved ``VecNormalize`` (``.pkl``) whose statistics are loaded and
     frozen, for evaluation. ``base`` names the baseline the residual corrects (the paper's
-    adaptive law by default; any name of :data:`POLICY_NAMES`)."""
+    adaptive law by default; any name of :data:`POLICY_NAMES`). ``normalize_reward`` scales the
+    reward by a running estimate of the std of the ``gamma``-discounted return (``VecNormalize``),
+    for training only: every evaluation env is built without it and scores the raw reward."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
@@ -78,11 +88,12 @@ def make_vec_env(
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
         venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing, base=POLICY_NAMES[base].from_env(venv))
-    if normalize and normalize_stats is not None:
+    if (normalize or normalize_reward) and normalize_stats is not None:
         venv = VecNormalize.load(str(normalize_stats), venv)
         venv.training = False
-    elif normalize:
-        venv = VecNormalize(venv, norm_obs=True, norm_reward=False, clip_obs=10.0)
+        venv.norm_reward = normalize_reward  # a saved file may have it on; evaluation never does
+    elif normalize or normalize_reward:
+        venv = VecNormalize(venv, norm_obs=normalize, norm_reward=normalize_reward, clip_obs=10.0, gamma=gamma)
     if history > 1:
         venv = VecFrameStack(venv, n_stack=history)
     return venv

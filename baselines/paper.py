@@ -5,8 +5,9 @@ vessel disturbances ``d_p, d_q, d_r`` and the project's ``"current"`` distribute
 the paper's [36] loads are not printed): no control, the proposed law (14)-(21) and the sgn
 law (58)-(61), each run at the simulator's own step (``dt = 0.01 s``) with the measured
 top-end signals and backward-difference rates (Remark 1), forces unclipped (the paper has no
-actuator limits). For reference a fourth row runs the tuned PD baseline the way the env
-does (0.1 s hold, forces clipped to the default limits); it is not in the paper.
+actuator limits). For reference two more rows run the tuned PD baseline and the LQG
+controller (:mod:`baselines.lqg`) the way the env does (0.1 s hold, forces clipped to the
+default limits); they are not in the paper.
 
 Writes into ``--out`` (default ``runs/paper``): ``fig02_none_p.png`` ... ``fig10_sgn_r.png``
 (3-D offsets over ``(s, t)``, Figs. 2-10), ``fig11_proposed_u.png`` ... ``fig16_sgn_w.png``
@@ -77,13 +78,16 @@ def metrics(result: dict, horizon: float, window: float = WINDOW) -> dict:
 
 
 def run_study(horizon: float = 100.0, exact_rates: bool = False, record_dt: float = 0.1) -> dict:
-    """Run the cases; returns ``{name: (result, metrics row)}``, with the PD reference row."""
+    """Run the cases; returns ``{name: (result, metrics row)}``, with the PD and LQG reference rows."""
+    from baselines.lqg import LQGController
+
     out = {}
-    for name in [*CASES, "pd"]:
+    for name in [*CASES, "pd", "lqg"]:
         sim = RiserSimulator()
-        if name == "pd":
+        if name in ("pd", "lqg"):
+            controller = PDController() if name == "pd" else LQGController()
             result = run_closed_loop(
-                sim, PDController(), horizon, 0.1, force_limits=ForceLimits().vector(), record_dt=record_dt
+                sim, controller, horizon, 0.1, force_limits=ForceLimits().vector(), record_dt=record_dt
             )
         else:
             result = run_closed_loop(sim, _controller(name), horizon, exact_rates=exact_rates, record_dt=record_dt)
@@ -97,7 +101,11 @@ def _fmt(values, digits: int = 3) -> str:
 
 def metrics_markdown(study: dict, horizon: float) -> str:
     """The metrics table, one row per case, each cell ``p / q / r`` (or ``u / v / w``)."""
-    labels = {**{k: v[0] for k, v in CASES.items()}, "pd": "PD, tuned (0.1 s, clipped; not in paper)"}
+    labels = {
+        **{k: v[0] for k, v in CASES.items()},
+        "pd": "PD, tuned (0.1 s, clipped; not in paper)",
+        "lqg": "LQG (0.1 s, clipped; not in paper)",
+    }
     lines = [
         f"Early window: t in [0, {WINDOW:g}] s; late window: t in [{horizon - WINDOW:g}, {horizon:g}] s. "
         "Cells are p / q / r (displacement, m, over all nodes) or u / v / w (force).",

@@ -26,7 +26,7 @@ import numpy as np
 
 from agents.evaluation import t_quantile_975
 
-ORDER = ["zero", "pd", "sgn", "adaptive", "adaptive_pd"]
+ORDER = ["zero", "pd", "sgn", "adaptive", "adaptive_pd", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
 ROOT = Path(__file__).resolve().parents[1]
 #: The README's names of the policies (group names of :func:`group_name`); others print as they are.
 LABELS = {
@@ -35,6 +35,10 @@ LABELS = {
     "sgn": "sgn law (58)-(61)",
     "adaptive": "**adaptive law (14)-(21)**",
     "adaptive_pd": "adaptive law + tuned PD",
+    "adaptive_kf": "adaptive law on Kalman-filter rates",
+    "sgn_kf": "sgn law on Kalman-filter rates",
+    "pd_kf": "tuned PD on Kalman-filter rates",
+    "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",
     "sac residual": "residual SAC, 50k",

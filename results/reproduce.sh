@@ -4,12 +4,12 @@
 # A few minutes on the 2-core machine. Models trained on an earlier task version (their
 # directory names say which) are scored on the current one.
 set -euo pipefail
-baselines=(zero pd sgn adaptive adaptive_pd)
+baselines=(zero pd sgn adaptive adaptive_pd lqg adaptive_kf sgn_kf pd_kf)
 version=v1
 for task in RiserVessel3D RiserVessel3DRandom; do
   env="$task-$version"
   python evaluate.py --env "$env" --policies "${baselines[@]}" results/models/"$task"-v*_* \
-    --episodes 20 --seed 20000 --trace zero pd adaptive results/models/"$task"-v*_ppo_residual_s0 \
+    --episodes 20 --seed 20000 --trace zero pd adaptive lqg results/models/"$task"-v*_ppo_residual_s0 \
     --out results/"$env"
 done
 python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version

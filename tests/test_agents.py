@@ -30,7 +30,7 @@ def _rollout(venv, act, steps: int):
     return np.array(observations), np.array(rewards), np.array(dones_log)
 
 
-@pytest.mark.parametrize("alpha, base", [(0.0, "adaptive"), (0.3, "adaptive"), (0.3, "pd")])
+@pytest.mark.parametrize("alpha, base", [(0.0, "adaptive"), (0.3, "adaptive"), (0.3, "pd"), (0.3, "lqg")])
 def test_residual_with_zero_correction_reproduces_the_base_law(alpha, base):
     from agents.factory import POLICY_NAMES
 
@@ -52,6 +52,13 @@ def test_residual_with_zero_correction_reproduces_the_base_law(alpha, base):
     np.testing.assert_array_equal(obs_r[..., :12], obs_a)
     np.testing.assert_array_equal(rew_r, rew_a)
     assert np.abs(obs_r[..., 12:]).max() > 1e-3  # the base action is observed, and not trivially zero
+
+
+def test_train_offers_every_baseline_as_a_residual_base():
+    import train
+    from agents.factory import POLICY_NAMES
+
+    assert sorted(train.BASE_NAMES) == sorted(POLICY_NAMES)
 
 
 @pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
@@ -156,6 +163,35 @@ def test_resume_continues_the_step_count(tmp_path):
     assert model.num_timesteps == 512
     steps = sorted(int(p.stem.split("_")[2]) for p in (out / "checkpoints").glob("rl_model_*_steps.zip"))
     assert steps[-1] == 512 and 256 in steps
+
+
+def test_reward_normalisation_trains_on_scaled_rewards_and_evaluates_on_raw_ones(tmp_path):
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    training = make_vec_env(ENV, 2, SHORT, normalize_reward=True, gamma=0.999)
+    assert isinstance(training, VecNormalize) and training.norm_reward and not training.norm_obs
+    assert training.gamma == 0.999
+    training.reset()
+    for _ in range(20):
+        _, scaled, _, _ = training.step(np.zeros((2, 3), dtype=np.float32))
+    raw = training.get_original_reward()
+    assert not np.allclose(scaled, raw)  # the agent learns from the scaled reward
+    stats = tmp_path / "stats.pkl"
+    training.save(stats)
+    evaluation = make_vec_env(ENV, 2, SHORT, normalize=False, normalize_reward=False)
+    plain = make_vec_env(ENV, 2, SHORT)
+    loaded = VecNormalize.load(str(stats), make_vec_env(ENV, 2, SHORT))
+    assert loaded.norm_reward  # the saved file has it on ...
+    reloaded = make_vec_env(ENV, 2, SHORT, normalize=True, normalize_stats=stats)
+    assert not reloaded.norm_reward  # ... an evaluation env never does
+    for venv in (evaluation, plain, reloaded):
+        venv.seed(3)
+        venv.reset()
+    for _ in range(5):
+        action = np.full((2, 3), 0.1, dtype=np.float32)
+        rewards = [venv.step(action)[1] for venv in (evaluation, plain, reloaded)]
+        np.testing.assert_array_equal(rewards[0], rewards[1])
+        np.testing.assert_array_equal(rewards[2], rewards[1])
 
 
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):

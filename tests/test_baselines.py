@@ -368,7 +368,7 @@ def test_paper_study_metrics_on_a_short_run(tmp_path):
     from baselines import paper
 
     study = paper.run_study(horizon=4.0)
-    assert set(study) == {"none", "proposed", "sgn", "pd"}
+    assert set(study) == {"none", "proposed", "sgn", "pd", "lqg"}
     row = study["proposed"][1]
     assert row["max_early"] == pytest.approx([10.0, 10.0, 10.0], abs=0.5)
     assert all(v > 0 for v in row["peak_force"])

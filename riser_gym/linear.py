@@ -1,0 +1,162 @@
+"""The discrete scheme linearised at rest over one control period: ``x+ = A x + B u + G f``.
+
+At rest the riser's linear dynamics split into three independent axes: the transverse ones,
+``p`` and ``q``, are alike, and the axial one, ``r``, couples to them only through the
+second-order strain ``(p'^2 + q'^2) / 2``. Each axis has the state ``[x_1 .. x_N, v_1 .. v_N]``
+(node displacements and velocities, the pinned node 0 left out; ``2 N`` entries) and, over
+one control period, the exact linear map of the project's own velocity-Verlet scheme:
+
+    state+ = A state + b u + g f
+
+with ``u`` the force on the vessel [N] held over the period (the control or the vessel
+disturbance) and ``f`` a multiplier of a static distributed load (the ``current`` load's drag
+profile at its nominal speed, along that axis), also held. The matrices are central
+differences of :class:`riser_gym.RiserSimulator` itself around rest, batched in one call, so
+they are the simulator's scheme and not a second discretisation of the PDE; at rest the scheme
+is linear up to terms of second order in the perturbation, which the central differences
+cancel. ``tests/test_linear.py`` checks the model against the nonlinear simulator.
+
+The full finite-difference state is kept (no modal reduction): with 100 elements an axis has
+200 states, small enough for the Riccati and Kalman equations (a few seconds), and nothing is
+lost that a reduction would have to justify.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from riser_gym import _layout as L
+from riser_gym.disturbances import CurrentLoad
+from riser_gym.params import RiserParams
+from riser_gym.simulator import RiserSimulator
+
+__all__ = ["AXES", "AxisModel", "linearize", "state_of", "field_of"]
+
+AXES = ("p", "q", "r")
+#: Perturbation sizes of the central differences: displacement [m], velocity [m/s], force [N].
+EPS_STATE = 1e-3
+EPS_FORCE = 1e3
+
+
+@dataclass(frozen=True)
+class AxisModel:
+    """The linear model of one axis over one control period.
+
+    Attributes:
+        axis: ``"p"``, ``"q"`` or ``"r"``.
+        A: ``(2N, 2N)`` state transition.
+        b: ``(2N,)`` response to a force [N] on the vessel held over the period.
+        g: ``(2N,)`` response to the static load profile ``load_profile`` held over the period.
+        load_profile: ``(N,)`` nodal forces [N] of one unit of ``f`` (nodes 1..N).
+        C: ``(2, 2N)``: the sampled top displacement and the top slope (the env's second-order
+            one-sided difference) from the state.
+        weights: ``(N,)`` trapezoid weights of ``(1/l) int (.)^2 ds`` on the nodes 1..N.
+        h: element length [m]; control_dt: the period [s].
+    """
+
+    axis: str
+    A: np.ndarray
+    b: np.ndarray
+    g: np.ndarray
+    load_profile: np.ndarray
+    C: np.ndarray
+    weights: np.ndarray
+    h: float
+    control_dt: float
+
+    @property
+    def n_nodes(self) -> int:
+        return self.A.shape[0] // 2
+
+
+def state_of(displacement: np.ndarray, velocity: np.ndarray, axis: int) -> np.ndarray:
+    """The ``(..., 2N)`` state of one axis from ``(..., 3, N + 1)`` fields."""
+    return np.concatenate([displacement[..., axis, 1:], velocity[..., axis, 1:]], axis=-1)
+
+
+def field_of(state: np.ndarray) -> np.ndarray:
+    """The ``(..., N + 1)`` displacement of one axis (node 0 pinned) from its state."""
+    n = state.shape[-1] // 2
+    return np.concatenate([np.zeros((*state.shape[:-1], 1)), state[..., :n]], axis=-1)
+
+
+def linearize(
+    params: RiserParams | None = None, n_elements: int = 100, control_dt: float = 0.1
+) -> tuple[AxisModel, ...]:
+    """The three axes' linear models of the scheme at rest (no loads) over ``control_dt``.
+
+    Raises ``ValueError`` (from the simulator) for a bad plant, grid or period.
+    """
+    params = RiserParams() if params is None else params
+    n = n_elements
+    probe = RiserSimulator(params, n_elements=n, num_envs=1, vessel_disturbance="none", distributed_load="none")
+    probe.steps_for(control_dt)  # a whole multiple of the simulator's step, or a ValueError
+    size = 2 * n  # per axis
+    # envs: +-eps on each of the 3 * 2N state entries, +-force on each axis
+    n_state = 3 * size
+    num = 2 * n_state + 6
+    # the numpy reference (tested equal to the kernel) needs no compilation of the parallel kernel
+    sim = RiserSimulator(
+        params, n_elements=n, num_envs=num, vessel_disturbance="none", distributed_load="none", backend="numpy"
+    )
+    x0 = np.zeros((num, 3, n + 1))
+    v0 = np.zeros((num, 3, n + 1))
+    force = np.zeros((num, 3))
+    for j in range(n_state):
+        axis, k = divmod(j, size)
+        for sign, e in ((1.0, 2 * j), (-1.0, 2 * j + 1)):
+            if k < n:
+                x0[e, axis, k + 1] = sign * EPS_STATE
+            else:
+                v0[e, axis, k - n + 1] = sign * EPS_STATE
+    for axis in range(3):
+        force[2 * n_state + 2 * axis, axis] = EPS_FORCE
+        force[2 * n_state + 2 * axis + 1, axis] = -EPS_FORCE
+    sim.reset(displacement=x0, velocity=v0)
+    sim.advance(force, control_dt)
+    after = np.stack([state_of(sim.displacement, sim.velocity, a) for a in range(3)], axis=1)  # (num, 3, 2N)
+    plus, minus = after[0 : 2 * n_state : 2], after[1 : 2 * n_state : 2]
+    jacobian = (plus - minus) / (2 * EPS_STATE)  # (3 * 2N inputs, 3 outputs, 2N)
+    forces = (after[2 * n_state :: 2] - after[2 * n_state + 1 :: 2]) / (2 * EPS_FORCE)  # (3 inputs, 3, 2N)
+
+    # the current's drag alone, constant in time: heading 0 pushes p, pi/2 pushes q (+-: central)
+    base = CurrentLoad()
+    steady = {"modulation": 0.0, "lift_coefficient": 0.0}
+    headings = (0.0, np.pi, 0.5 * np.pi, -0.5 * np.pi)
+    loads = [CurrentLoad(**{**_fields(base), **steady, "heading": h}) for h in headings]
+    load_sim = RiserSimulator(params, n_elements=n, num_envs=4, vessel_disturbance="none", distributed_load=loads)
+    load_sim.reset(displacement=np.zeros((3, n + 1)))
+    load_sim.advance(np.zeros(3), control_dt)
+    load_after = np.stack([state_of(load_sim.displacement, load_sim.velocity, a) for a in range(3)], axis=1)
+    load_columns = [(load_after[0, 0] - load_after[1, 0]) / 2.0, (load_after[2, 1] - load_after[3, 1]) / 2.0]
+    profile = L.load_profile(base, probe.s, probe.l, probe.h)[1:] * base.drag_coefficient
+
+    weights = np.full(n, 1.0 / n)
+    weights[-1] *= 0.5
+    slope = np.zeros((2, size))
+    slope[0, n - 1] = 1.0
+    slope[1, [n - 1, n - 2, n - 3]] = np.array([3.0, -4.0, 1.0]) / (2.0 * probe.h)
+    models = []
+    for axis in range(3):
+        A = jacobian[axis * size : (axis + 1) * size, axis].T
+        g = load_columns[axis] if axis < 2 else np.zeros(size)
+        models.append(
+            AxisModel(
+                axis=AXES[axis],
+                A=A,
+                b=forces[axis, axis].copy(),
+                g=g,
+                load_profile=profile.copy(),
+                C=slope,
+                weights=weights,
+                h=probe.h,
+                control_dt=float(control_dt),
+            )  # fmt: skip
+        )
+    return tuple(models)
+
+
+def _fields(load: CurrentLoad) -> dict:
+    return {f: getattr(load, f) for f in load.__dataclass_fields__}
