@@ -42,6 +42,13 @@ DT_SAFETY = 0.9
 DT_QUANTUM = 0.01
 #: Batches at least this large use the multi-threaded kernel.
 PARALLEL_THRESHOLD = 8
+#: A ``dt`` is refused above this fraction of the stability bound: exactly at the bound the
+#: scheme is marginal and the nonlinear stiffening tips it over (the paper's case at
+#: ``dt = stable_dt`` blows up at t = 6.4 s; at 0.99 of it, it runs 200 s).
+MAX_DT_FRACTION = 0.95
+#: The smallest stability bound [s] accepted: below it one control period takes millions of
+#: steps (a plant like ``rho = 1e-300`` or ``T = 1e308`` is refused, not simulated for ever).
+MIN_STABLE_DT = 1e-7
 
 
 def stable_dt(params: RiserParams, n_elements: int) -> float:
@@ -54,6 +61,21 @@ def stable_dt(params: RiserParams, n_elements: int) -> float:
     transverse = (4.0 * params.T / h**2 + 16.0 * params.EI / h**4) / params.rho
     axial = 4.0 * params.EA / (params.rho * h**2)
     return 2.0 / math.sqrt(max(transverse, axial))
+
+
+def _checked_bound(params: RiserParams, n_elements: int) -> float:
+    """:func:`stable_dt`, refusing plants whose bound is not a usable time step."""
+    with np.errstate(over="ignore"):
+        try:
+            bound = stable_dt(params, n_elements)
+        except (OverflowError, ZeroDivisionError):
+            bound = 0.0
+    if not math.isfinite(bound) or bound < MIN_STABLE_DT:
+        raise ValueError(
+            f"the stability bound of {params} on n_elements={n_elements} is {bound:.3g} s, below "
+            f"{MIN_STABLE_DT} s: T, EA, EI or rho is out of any physical range"
+        )
+    return bound
 
 
 def _per_env(value, num_envs: int, name: str) -> list:
@@ -106,18 +128,21 @@ class RiserSimulator:
             if not isinstance(p, RiserParams):
                 raise ValueError(f"params must be RiserParams, got {type(p).__name__}")
         self.l = params_list[0].l
+        for e, p in enumerate(params_list):
+            if p.l != self.l:
+                raise ValueError(f"params[{e}].l = {p.l} must equal params[0].l = {self.l}: all envs share one grid")
         self.h = self.l / self.n_elements
         self.s = np.linspace(0.0, self.l, self.n_elements + 1)
-        bound = min(stable_dt(p, self.n_elements) for p in params_list)
+        bound = min(_checked_bound(p, self.n_elements) for p in params_list)
         if dt is None:
             dt = DT_QUANTUM / math.ceil(DT_QUANTUM / (DT_SAFETY * bound))
         else:
             if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) or dt <= 0:
                 raise ValueError(f"dt must be a positive finite number of seconds, got {dt!r}")
-            if dt > bound:
+            if dt > MAX_DT_FRACTION * bound:
                 raise ValueError(
-                    f"dt={dt} s is above the stability bound {bound:.6g} s for n_elements="
-                    f"{self.n_elements}; use dt <= {bound:.6g} (or dt=None)"
+                    f"dt={dt} s is above {MAX_DT_FRACTION} x the stability bound {bound:.6g} s for n_elements="
+                    f"{self.n_elements}; use dt <= {MAX_DT_FRACTION * bound:.6g} (or dt=None)"
                 )
         self.dt = float(dt)
 
@@ -170,9 +195,12 @@ class RiserSimulator:
                 raise ValueError(f"params must be RiserParams, got {type(p).__name__}")
             if p.l != self.l:
                 raise ValueError(f"params.l must equal the simulator's grid length {self.l}, got {p.l}")
-            bound = stable_dt(p, self.n_elements)
-            if self.dt > bound:
-                raise ValueError(f"params make dt={self.dt} s unstable: the stability bound is {bound:.6g} s")
+            bound = _checked_bound(p, self.n_elements)
+            if self.dt > MAX_DT_FRACTION * bound:
+                raise ValueError(
+                    f"params make dt={self.dt} s unstable: it must be <= {MAX_DT_FRACTION} x the stability "
+                    f"bound {bound:.6g} s"
+                )
         for e, p in zip(ids, values, strict=True):
             self._params[e] = p
             self._pack(e)
@@ -263,8 +291,10 @@ class RiserSimulator:
 
     def steps_for(self, duration: float) -> int:
         """Number of internal steps in ``duration`` seconds (a whole multiple of ``dt``)."""
+        if not math.isfinite(duration) or duration < 0:
+            raise ValueError(f"duration must be a non-negative whole multiple of dt={self.dt} s, got {duration}")
         n = round(duration / self.dt)
-        if not math.isfinite(duration) or duration < 0 or abs(n * self.dt - duration) > 1e-9 * max(1.0, duration):
+        if abs(n * self.dt - duration) > 1e-9 * max(1.0, duration) or (duration > 0 and n == 0):
             raise ValueError(f"duration must be a non-negative whole multiple of dt={self.dt} s, got {duration}")
         return int(n)
 

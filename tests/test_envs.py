@@ -495,3 +495,31 @@ def test_vector_env_renders_every_env():
 def test_observation_bounds_are_finite():
     env = RiserVesselEnv()
     assert np.all(np.isfinite(env.observation_space.low)) and np.all(env.observation_space.high == OBSERVATION_BOUND)
+
+
+def test_a_control_period_below_one_simulator_step_is_refused():
+    with pytest.raises(ValueError, match="control_dt"):
+        RiserVesselEnv(control_dt=1e-12)
+
+
+def test_randomization_and_scales_as_json_dicts_or_a_clear_error():
+    env = gym.make("RiserVessel3DRandom-v1", randomization={"mass_scale": [0.9, 1.1]}, scales={"displacement": 5.0})
+    config = env.unwrapped.config
+    assert config.randomization.mass_scale == (0.9, 1.1) and config.scales.displacement == 5.0
+    with pytest.raises(ValueError, match=r"randomization has no fields \['mass'\]"):
+        RiserVesselEnv(randomization={"mass": [0.9, 1.1]})
+    with pytest.raises(ValueError, match="scales must be ObservationScales"):
+        RiserVesselEnv(scales=3)
+
+
+def test_a_refused_reset_changes_neither_the_plant_nor_the_random_stream():
+    env = gym.make("RiserVessel3DRandom-v1")
+    env.reset(seed=5)
+    task = env.unwrapped.task
+    before = (task.sim.params[0], env.unwrapped.np_random.bit_generator.state)
+    with pytest.raises(ValueError, match="displacement"):
+        env.reset(options={"displacement": np.zeros((3, 7))})
+    assert (task.sim.params[0], env.unwrapped.np_random.bit_generator.state) == before
+    reference = gym.make("RiserVessel3DRandom-v1")
+    reference.reset(seed=5)
+    np.testing.assert_array_equal(env.reset()[0], reference.reset()[0])  # the stream carries on as if untouched

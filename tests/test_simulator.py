@@ -332,3 +332,34 @@ def test_non_finite_state_is_flagged_and_frozen():
     np.testing.assert_array_equal(sim.displacement[1], reference_sim.displacement[0])
     sim.reset(env_ids=[0])
     assert sim.finite.all()
+
+
+def test_a_dt_at_the_stability_bound_is_refused_and_the_margin_runs():
+    bound = stable_dt(RiserParams(), 100)
+    with pytest.raises(ValueError, match=r"0.95 x the stability bound"):
+        RiserSimulator(dt=bound)  # marginal: the paper's case blows up at t = 6.4 s
+    sim = RiserSimulator(dt=0.95 * bound)
+    n = round(0.1 / sim.dt)
+    for _ in range(1000):  # 100+ s of the paper's case, uncontrolled
+        sim._advance_steps(np.zeros((1, 3)), n)
+    assert sim.finite.all() and np.abs(sim.displacement).max() < 10.0
+
+
+def test_every_env_of_a_batch_must_share_the_grid_length():
+    with pytest.raises(ValueError, match=r"params\[1\].l = 500.0 must equal params\[0\].l"):
+        RiserSimulator([RiserParams(), RiserParams(l=500.0)], num_envs=2)
+
+
+@pytest.mark.parametrize("changes", [{"T": 1e308}, {"rho": 1e-300}, {"EA": 1e300}])
+def test_plants_without_a_usable_time_step_are_refused_not_hung(changes):
+    with pytest.raises(ValueError, match="stability bound"):
+        RiserSimulator(RiserParams(**changes))
+    with pytest.raises(ValueError, match="stability bound"):
+        RiserSimulator().set_params(RiserParams(**changes))
+
+
+def test_a_duration_shorter_than_one_step_is_refused():
+    sim = RiserSimulator()
+    with pytest.raises(ValueError, match="whole multiple of dt"):
+        sim.advance(np.zeros(3), 1e-12)  # used to run zero steps, time staying at 0
+    assert sim.steps_for(0.0) == 0 and sim.steps_for(0.1) == 10

@@ -160,6 +160,17 @@ class TaskConfig:
         if len(limits) != 3:
             raise ValueError(f"force_limits must be three numbers (u, v, w) [N], got {self.force_limits!r}")
         object.__setattr__(self, "force_limits", tuple(_number("force_limits", f) for f in limits))
+        for name, kind in (("randomization", DomainRandomization), ("scales", ObservationScales)):
+            value = getattr(self, name)
+            if isinstance(value, dict):  # JSON-safe kwargs: a dict of the dataclass's fields
+                unknown = set(value) - set(kind.__dataclass_fields__)
+                if unknown:
+                    fields = list(kind.__dataclass_fields__)
+                    raise ValueError(f"{name} has no fields {sorted(unknown)}; {kind.__name__} has {fields}")
+                value = kind(**value)
+            if not isinstance(value, kind):
+                raise ValueError(f"{name} must be {kind.__name__} or a dict of its fields, got {value!r}")
+            object.__setattr__(self, name, value)
         if self.max_episode_steps is not None:
             steps = _number("max_episode_steps", self.max_episode_steps, low=1, strict=False, integer=True)
             object.__setattr__(self, "max_episode_steps", steps)
@@ -280,6 +291,10 @@ class RiserTask:
         unknown = set(options) - {"displacement", "velocity"}
         if unknown:
             raise ValueError(f"reset options must be among 'displacement', 'velocity'; got {sorted(unknown)}")
+        # check the given fields before the draw, so that a refused reset changes nothing
+        for name in ("displacement", "velocity"):
+            if options.get(name) is not None:
+                self.sim._state_array(options[name], len(ids), name)
         displacement = None
         if self.config.domain_randomization:
             draws = [
