@@ -61,6 +61,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                         help="zero the action head, so that the untrained agent's action is 0: the base law for a "
                              "residual agent, zero control (which never crashes) from scratch "
                              "(default: on for residual agents, off from scratch)")  # fmt: skip
+    parser.add_argument("--action-repeat", type=int, default=1,
+                        help="control periods (0.1 s each) an action is held for by the agent while training; "
+                             "the score stays the 0.1 s task's (default: 1)")  # fmt: skip
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
@@ -111,6 +114,7 @@ def validate(args: argparse.Namespace) -> dict:
         (0.0 <= args.alpha <= 1.0, f"--alpha must be in [0, 1], got {args.alpha}"),
         (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
         (args.history >= 1, f"--history must be >= 1, got {args.history}"),
+        (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
         (args.eval_freq >= 1 and args.checkpoint_freq >= 1, "--eval-freq and --checkpoint-freq must be >= 1"),
         (args.eval_episodes >= 1, f"--eval-episodes must be >= 1, got {args.eval_episodes}"),
     ]
@@ -125,6 +129,7 @@ def validate(args: argparse.Namespace) -> dict:
     return {
         "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
         "history": args.history, "normalize": args.normalize, "normalize_reward": args.normalize_reward,
+        "action_repeat": args.action_repeat,
         "zero_init": args.residual if args.zero_init is None else args.zero_init,
         "smoothing": args.smoothing, "base": args.base,
         "timesteps": args.timesteps, "seed": args.seed,
@@ -164,7 +169,7 @@ def make_callbacks(config: dict, run_dir: Path):
     from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
     from agents.evaluation import run_episodes
-    from agents.factory import POLICY_NAMES, make_vec_env
+    from agents.factory import POLICY_NAMES, ActionRepeatPolicy, make_vec_env
 
     n_envs = config["n_envs"]
     checkpoint = CheckpointCallback(
@@ -200,7 +205,9 @@ def make_callbacks(config: dict, run_dir: Path):
                 eval_norm = unwrap_vec_normalize(venv)
                 eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
                 eval_norm.training = False
-            metrics, _ = run_episodes(self.model, venv, config["eval_seed"])
+            repeat = config.get("action_repeat", 1)
+            policy = ActionRepeatPolicy(self.model, repeat) if repeat > 1 else self.model
+            metrics, _ = run_episodes(policy, venv, config["eval_seed"])
             score = float(np.mean(metrics["score"]))
             relative = score / self.baseline_score
             self.logger.record("eval/score", score)
@@ -240,6 +247,7 @@ def train(config: dict, resume: bool = False) -> Path:
     venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
                         alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
                         normalize_reward=config.get("normalize_reward", False),
+                        action_repeat=config.get("action_repeat", 1), monitor=True,
                         gamma=config["hyperparameters"].get("gamma", 0.99),
                         smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
                         normalize_stats=stats if checkpoint is not None and stats.exists() else None)  # fmt: skip

@@ -31,6 +31,10 @@ class PPOConfig:
     # rate cost |a - a_prev|^2 would charge at every step
     use_sde: bool = True
     sde_sample_freq: int = -1
+    # tanh-squash the action (SB3 allows it with gSDE): an unsquashed mean drifts past the
+    # action bounds, where clipping hides it from the gradient (measured: PPO from scratch on
+    # the nominal task saturates 55-81 % of its steps after 1M steps, then crashes)
+    squash_output: bool = False
     net_arch: tuple[int, ...] = (64, 64)
 
 

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
-from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecNormalize
+from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecMonitor, VecNormalize
 
 from agents.config import ALGORITHMS
 from agents.residual import ResidualVecEnv
@@ -21,6 +21,7 @@ from baselines.lqg import LQGController
 
 __all__ = [
     "ALGORITHM_CLASSES",
+    "ActionRepeatPolicy",
     "POLICY_NAMES",
     "check_env_id",
     "load_policy",
@@ -66,6 +67,8 @@ def make_vec_env(
     base: str = "adaptive",
     normalize_reward: bool = False,
     gamma: float = 0.99,
+    action_repeat: int = 1,
+    monitor: bool = False,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -77,13 +80,19 @@ def make_vec_env(
     frozen, for evaluation. ``base`` names the baseline the residual corrects (the paper's
     adaptive law by default; any name of :data:`POLICY_NAMES`). ``normalize_reward`` scales the
     reward by a running estimate of the std of the ``gamma``-discounted return (``VecNormalize``),
-    for training only: every evaluation env is built without it and scores the raw reward."""
+    for training only: every evaluation env is built without it and scores the raw reward.
+    ``action_repeat``: control periods per agent step (the SB3 adapter's), for training; an
+    evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead. ``monitor`` records
+    each episode's raw return (minus the score) and length under the training policy
+    (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
     if isinstance(history, bool) or not isinstance(history, int) or history < 1:
         raise ValueError(f"history must be an integer >= 1, got {history!r}")
-    venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, **(env_kwargs or {}))
+    venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))
+    if monitor:
+        venv = VecMonitor(venv)
     if base not in POLICY_NAMES:
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
@@ -97,6 +106,36 @@ def make_vec_env(
     if history > 1:
         venv = VecFrameStack(venv, n_stack=history)
     return venv
+
+
+class ActionRepeatPolicy:
+    """A policy trained with ``action_repeat = k``, run on the plain 0.1 s task: it decides at
+    an episode's start and every ``k`` steps after, and holds its action in between, exactly as
+    the training adapter did (SB3's ``predict`` protocol, per env of a batch)."""
+
+    def __init__(self, model, repeat: int) -> None:
+        if isinstance(repeat, bool) or not isinstance(repeat, int) or repeat < 1:
+            raise ValueError(f"action_repeat must be an integer >= 1, got {repeat!r}")
+        self.model, self.repeat = model, repeat
+        self._actions: np.ndarray | None = None
+        self._age = np.zeros(0, dtype=np.int64)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        observation = np.asarray(observation)
+        n = observation.shape[0]
+        if self._actions is None or len(self._actions) != n:
+            self._actions, self._age = None, np.zeros(n, dtype=np.int64)
+        due = self._age % self.repeat == 0
+        if episode_start is not None:
+            due |= np.asarray(episode_start, dtype=bool).reshape(-1)
+        if self._actions is None or due.any():
+            actions, state = self.model.predict(observation, state, episode_start, deterministic)
+            if self._actions is None:
+                self._actions = np.array(actions, copy=True)
+            self._actions[due] = actions[due]
+            self._age[due] = 0
+        self._age += 1
+        return self._actions.copy(), state
 
 
 def zero_init_action_head(model) -> None:
@@ -136,6 +175,8 @@ def make_model(
     policy_kwargs = {"net_arch": list(hp.pop("net_arch"))}
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
+    if hp.pop("squash_output", False):
+        policy_kwargs["squash_output"] = True
     if algo == "td3":
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
@@ -179,4 +220,5 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
         base=config.get("base", "adaptive"),
     )  # fmt: skip
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
-    return model, venv
+    repeat = int(config.get("action_repeat", 1))
+    return (ActionRepeatPolicy(model, repeat) if repeat > 1 else model), venv

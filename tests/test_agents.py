@@ -247,3 +247,54 @@ def test_bad_evaluate_flags_fail_fast(argv, message, capsys, tmp_path):
     assert exit_info.value.code == 2
     assert message in capsys.readouterr().err
     assert not (tmp_path / "never").exists()
+
+
+class _Push:
+    """Full thrust on every axis, plus a little of the observation: crashes within a few steps."""
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        observation = np.asarray(observation)
+        return np.clip(1.0 + 0.01 * observation[:, :3], -1, 1).astype(np.float32), state
+
+
+@pytest.mark.parametrize("crash", [False, True])
+def test_action_repeat_trains_on_the_same_score_that_evaluation_reads(crash):
+    """k periods per agent step in training = the 0.1 s task under a policy that holds its action."""
+    from agents.factory import ActionRepeatPolicy
+    from baselines.classical import PDController
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    k, n = 5, 3
+    kwargs = {"max_episode_steps": 60, **({"displacement_limit": 10.6} if crash else {})}
+    repeated = make_sb3_vec_env(ENV, num_envs=n, action_repeat=k, **kwargs)
+    plain = make_sb3_vec_env(ENV, num_envs=n, **kwargs)
+    if crash:
+        law_r, law_p = _Push(), _Push()
+    else:
+        law_r, law_p = PDController.from_env(repeated, kp=1e6, kd=0.0), PDController.from_env(plain, kp=1e6, kd=0.0)
+    held = ActionRepeatPolicy(law_p, k)
+    obs_r, obs_p = repeated.reset(), plain.reset()
+    start = np.ones(n, dtype=bool)
+    total_r, total_p = np.zeros(n), np.zeros(n)
+    done_r, done_p = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    for _ in range(400):
+        if not (done_p.all() and done_r.all()):
+            action_p, _ = held.predict(obs_p, episode_start=start)
+            obs_p, reward, dones, _ = plain.step(action_p)
+            total_p += np.where(done_p, 0.0, reward)
+            done_p |= dones
+            start = dones
+    start = np.ones(n, dtype=bool)
+    for _ in range(400 // k):
+        action_r, _ = law_r.predict(obs_r, episode_start=start)
+        obs_r, reward, dones, infos = repeated.step(action_r)
+        total_r += np.where(done_r, 0.0, reward)
+        done_r |= dones
+        start = dones
+        if done_r.all():
+            break
+    assert done_r.all() and done_p.all()
+    assert any(info["termination_reason"] for info in infos) == crash  # at step 13: within a repeat
+    np.testing.assert_allclose(total_r, total_p, rtol=1e-5)  # float32 rewards, summed differently
+    with pytest.raises(ValueError, match="action_repeat"):
+        make_sb3_vec_env(ENV, num_envs=1, action_repeat=0)

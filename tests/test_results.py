@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import riser_gym  # noqa: F401  (registers the ids)
@@ -49,3 +50,32 @@ def test_interval_of_identical_samples_is_exactly_zero():
     mean, half = aggregate.interval([235.91564, 235.91564, 235.91564])
     assert half == 0.0 and mean == pytest.approx(235.91564)
     assert aggregate.interval([1.0, 2.0, 3.0])[1] == pytest.approx(4.303 * 1.0 / 3**0.5)
+
+
+def _learning_curves():
+    spec = importlib.util.spec_from_file_location("learning_curves", ROOT / "results" / "learning_curves.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_interquartile_mean_and_its_bootstrap_interval():
+    curves = _learning_curves()
+    assert curves.iqm([1.0, 2.0, 3.0, 4.0, 100.0]) == pytest.approx(3.0)  # the outlier is dropped
+    assert curves.iqm([5.0, 1.0, 3.0, 7.0]) == pytest.approx(4.0)  # the middle two of four
+    values = np.random.default_rng(0).normal(10.0, 1.0, 40)
+    low, high = curves.bootstrap_interval(values)
+    assert low < curves.iqm(values) < high and high - low < 1.5
+
+
+def test_learning_curves_group_seeds_and_count_env_steps_with_action_repeat(tmp_path):
+    curves = _learning_curves()
+    for seed, repeat in ((0, 10), (1, 10)):
+        run = tmp_path / f"ppo_x_s{seed}"
+        run.mkdir()
+        (run / "config.json").write_text(json.dumps({"env": "RiserVessel3D-v1", "action_repeat": repeat}))
+        history = [{"timesteps": t, "score": 100.0 + seed} for t in (100, 200)]
+        (run / "evaluations.json").write_text(json.dumps(history))
+    groups = curves.read_runs(sorted(tmp_path.iterdir()))
+    assert list(groups) == ["ppo_x"] and len(groups["ppo_x"]) == 2
+    np.testing.assert_array_equal(groups["ppo_x"][0]["steps"], [1000, 2000])

@@ -7,6 +7,14 @@ with SB3's semantics: an env that ends is reset in the same step, its last obser
 the end was the time limit alone. It matches ``DummyVecEnv`` of ``gym.make(id)`` step for
 step (same seeds, same kwargs). Wrap it in ``VecMonitor`` for episode statistics.
 
+``action_repeat=k`` is the agent's side of a longer decision period: one ``step`` holds the
+action for ``k`` control periods of the task (the env's own 0.1 s steps, rewards and sensors
+are unchanged), returns the observation after the last of them and the sum of their rewards;
+an env that ends within the ``k`` periods stops there (the rest of the batch steps on) and is
+reset as usual. The cost parts in ``info`` are the sums over the periods, the other entries
+those of the last period. An episode's total reward, the benchmark's score, is the same sum of
+0.1 s rewards as without repeat.
+
 Importing this module imports stable-baselines3 (and torch); ``import riser_gym`` does not.
 """
 
@@ -32,6 +40,7 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: batch size.
         max_episode_steps: time limit in steps (the registered 1000 by default).
         render_mode: ``None`` or ``"rgb_array"``.
+        action_repeat: control periods per agent step (module docstring), >= 1.
         **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
     """
 
@@ -40,10 +49,14 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: int = 1,
         max_episode_steps: int | None = 1000,
         render_mode: str | None = None,
+        action_repeat: int = 1,
         **task_kwargs: Any,
     ) -> None:
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if isinstance(action_repeat, bool) or not isinstance(action_repeat, (int, np.integer)) or action_repeat < 1:
+            raise ValueError(f"action_repeat must be an integer >= 1, got {action_repeat!r}")
+        self.action_repeat = int(action_repeat)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
@@ -72,8 +85,32 @@ class RiserVesselSB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
-    def step_wait(self):
+    def _repeated_step(self):
+        """``action_repeat`` task steps under the held action; each env stops where it ends."""
         obs, reward, terminated, truncated, info = self.task.step(self._actions, self._generators)
+        if self.action_repeat == 1:
+            return obs, reward, terminated, truncated, info
+        reward = reward.copy()
+        info = {key: np.array(value, copy=True) for key, value in info.items()}
+        done = terminated | truncated
+        for _ in range(self.action_repeat - 1):
+            if done.all():
+                break
+            live = ~done
+            step = self.task.step(self._actions, self._generators, skip=done if done.any() else None)
+            obs[live] = step[0][live]
+            reward[live] += step[1][live]
+            terminated[live], truncated[live] = step[2][live], step[3][live]
+            for key, value in step[4].items():
+                if key in _COST_KEYS:
+                    info[key][live] += value[live]
+                else:
+                    info[key][live] = value[live]
+            done |= live & (terminated | truncated)
+        return obs, reward, terminated, truncated, info
+
+    def step_wait(self):
+        obs, reward, terminated, truncated, info = self._repeated_step()
         dones = terminated | truncated
         infos = _info_list(info, range(self.num_envs))
         time_limit = truncated & ~terminated
@@ -126,6 +163,8 @@ class RiserVesselSB3VecEnv(VecEnv):
         return state
 
 
+#: Info entries summed over the periods of a repeated action.
+_COST_KEYS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
 #: Info entries that are ``(3,)`` arrays per env.
 _VECTOR_KEYS = ("top_displacement", "top_slope", "force")
 

@@ -1,0 +1,95 @@
+"""End-to-end training throughput: env steps per second, and the share spent in the env.
+
+    python benchmarks/training.py [--steps 65536] [--n-envs 8 64] [--algos ppo sac]
+
+For each algorithm and batch size, trains an SB3 model (the project's defaults,
+``agents.config``) on ``RiserVessel3D-v1`` for ``--steps`` env steps (after a short warm-up
+that compiles the kernels), with the VecEnv wrapped in a timer, and prints the end-to-end env
+steps/s, the time in the env's ``step``/``reset`` against the rest (the policy's forward
+passes while collecting, and the gradient updates), and, side by side, the env alone under
+random actions at the same batch size (the ceiling a learner could reach). Figures, not
+assertions: the machine is shared and noisy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from agents.config import default_hyperparameters
+from agents.factory import make_model, make_vec_env
+
+ENV = "RiserVessel3D-v1"
+
+
+class TimedVecEnv(VecEnvWrapper):
+    """Accumulates the wall-clock time spent inside the wrapped VecEnv."""
+
+    def __init__(self, venv) -> None:
+        super().__init__(venv)
+        self.seconds = 0.0
+
+    def reset(self):
+        start = time.perf_counter()
+        obs = self.venv.reset()
+        self.seconds += time.perf_counter() - start
+        return obs
+
+    def step_wait(self):
+        start = time.perf_counter()
+        out = self.venv.step_wait()
+        self.seconds += time.perf_counter() - start
+        return out
+
+
+def env_alone(n_envs: int, steps: int) -> float:
+    """Env steps/s of the SB3 adapter under random actions."""
+    venv = make_vec_env(ENV, n_envs)
+    venv.reset()
+    rng = np.random.default_rng(0)
+    actions = rng.uniform(-0.1, 0.1, (max(1, steps // n_envs), n_envs, 3)).astype(np.float32)
+    venv.step(actions[0])  # compile
+    start = time.perf_counter()
+    for a in actions:
+        venv.step(a)
+    return len(actions) * n_envs / (time.perf_counter() - start)
+
+
+def training(algo: str, n_envs: int, steps: int) -> dict:
+    venv = TimedVecEnv(make_vec_env(ENV, n_envs))
+    hp = default_hyperparameters(algo, ENV)
+    if algo != "ppo":
+        hp["learning_starts"] = min(hp.get("learning_starts", 0), 1000)
+    model = make_model(algo, venv, hp, seed=0, tensorboard_log=None)
+    model.learn(total_timesteps=max(n_envs * 256 if algo == "ppo" else 2000, 1))  # warm-up: compile, allocate
+    venv.seconds = 0.0
+    start = time.perf_counter()
+    model.learn(total_timesteps=steps, reset_num_timesteps=False)
+    wall = time.perf_counter() - start
+    return {"steps_per_s": steps / wall, "env_share": venv.seconds / wall, "wall_s": wall}
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=65536, help="env steps per measurement (default: 65536)")
+    parser.add_argument("--n-envs", type=int, nargs="+", default=[8, 64], help="batch sizes (default: 8 64)")
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "sac", "td3"])
+    args = parser.parse_args(argv)
+    print(f"{'algo':>5} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}")
+    for algo in args.algos:
+        for n in args.n_envs:
+            steps = args.steps if algo == "ppo" else max(2000, args.steps // 8)  # off-policy is ~10x slower
+            result = training(algo, n, steps)
+            alone = env_alone(n, steps)
+            print(
+                f"{algo:>5} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
+                f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}",
+                flush=True,
+            )
+
+
+if __name__ == "__main__":
+    main()
