@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# PPO from scratch with the recipe that stopped the divergence (results/README.md, "Why agents
+# trained from scratch diverged"): reward normalisation while training, tanh-squashed actions,
+# 1 s decisions (action repeat 10), zero-initialised action head (the untrained agent is zero
+# control), quiet gSDE exploration (log std -3) resampled every 4 decisions. 500k decisions =
+# 5M env steps of 0.1 s per run, 64 envs. Resumable: a run directory that exists is continued.
+# Usage: bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
+set -euo pipefail
+env="$1"; shift
+for seed in "$@"; do
+  out="runs/scratch_ppo/${env}_ppo_scratch_s${seed}"
+  if [ -f "$out/config.json" ]; then
+    python train.py --resume "$out" --no-progress
+  else
+    python train.py --algo ppo --no-residual --env "$env" --n-envs 64 --timesteps 500000 \
+      --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
+      --normalize-reward --action-repeat 10 --zero-init \
+      --hp squash_output=true log_std_init=-3 sde_sample_freq=4 --out "$out" --no-progress
+  fi
+done
