@@ -305,22 +305,24 @@ def _initial_shape_prior(params: RiserParams, randomization: DomainRandomization
         return (high - low) ** 2 / 12.0, 0.5 * (low + high)
 
     n = len(s) - 1
+    # (count, frequencies, mode shape, amplitude range) of the higher modes per axis
+    transverse = (
+        randomization.n_transverse_modes, modes.transverse_frequencies, modes.transverse_mode_shape,
+        randomization.transverse_mode_amplitude,
+    )  # fmt: skip
+    axial = (
+        randomization.n_axial_modes, modes.axial_frequencies, modes.axial_mode_shape,
+        randomization.axial_mode_amplitude,
+    )  # fmt: skip
     out = []
-    for axis in range(3):
+    for family in (transverse, transverse, axial):
         var, mean = variance(randomization.top_offset)
         shapes, shape_var, shape_mean = [line], [var], [mean]
-        if axis < 2 and randomization.n_transverse_modes > 1:
-            omegas = modes.transverse_frequencies(params, randomization.n_transverse_modes)[1:]
-            var, mean = variance(randomization.transverse_mode_amplitude)
-            for w in omegas:
-                shapes.append(modes.transverse_mode_shape(params, w, s))
-                shape_var.append(var)
-                shape_mean.append(mean)
-        if axis == 2 and randomization.n_axial_modes > 1:
-            omegas = modes.axial_frequencies(params, randomization.n_axial_modes)[1:]
-            var, mean = variance(randomization.axial_mode_amplitude)
-            for w in omegas:
-                shapes.append(modes.axial_mode_shape(params, w, s))
+        count, frequencies, mode_shape, amplitude = family
+        if count > 1:
+            var, mean = variance(amplitude)
+            for w in frequencies(params, count)[1:]:
+                shapes.append(mode_shape(params, w, s))
                 shape_var.append(var)
                 shape_mean.append(mean)
         basis = np.stack(shapes)[:, 1:]  # (k, N)

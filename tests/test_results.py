@@ -15,11 +15,16 @@ import riser_gym  # noqa: F401  (registers the ids)
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _aggregate():
-    spec = importlib.util.spec_from_file_location("aggregate", ROOT / "results" / "aggregate.py")
+def _script(name: str):
+    """A script of results/ as a module."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "results" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def _aggregate():
+    return _script("aggregate")
 
 
 def test_readme_headline_table_is_generated_from_headline_json():
@@ -53,10 +58,7 @@ def test_interval_of_identical_samples_is_exactly_zero():
 
 
 def _learning_curves():
-    spec = importlib.util.spec_from_file_location("learning_curves", ROOT / "results" / "learning_curves.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return _script("learning_curves")
 
 
 def test_interquartile_mean_and_its_bootstrap_interval():
