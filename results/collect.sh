@@ -19,3 +19,4 @@ copy runs/sweeps/results_long "_150k"
 copy runs/sweeps/results_random_smooth "_smooth_150k"
 copy runs/sweeps/results_long_lr3e-5 "_lr3e-5_150k"
 copy runs/sweeps/results_pd_base "_on_pd"
+copy runs/scratch_ppo ""  # bash results/scratch_ppo.sh <env> 0 1 2

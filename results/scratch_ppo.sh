@@ -2,9 +2,10 @@
 # PPO from scratch with the recipe that stopped the divergence (results/README.md, "Why agents
 # trained from scratch diverged"): reward normalisation while training, tanh-squashed actions,
 # 1 s decisions (action repeat 10), zero-initialised action head (the untrained agent is zero
-# control), quiet gSDE exploration (log std -3) resampled every 4 decisions. 500k decisions =
-# 5M env steps of 0.1 s per run, 64 envs. Resumable: a run directory that exists is continued.
-# Usage: bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
+# control), quiet gSDE exploration (log std -3) resampled every 4 decisions. 64 envs;
+# STEPS decisions per run (default 150000 = 1.5M env steps of 0.1 s; about 6 min alone on the
+# 2-core machine). Resumable: a run directory that exists is continued to its own budget.
+# Usage: [STEPS=n] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
 set -euo pipefail
 env="$1"; shift
 for seed in "$@"; do
@@ -12,7 +13,7 @@ for seed in "$@"; do
   if [ -f "$out/config.json" ]; then
     python train.py --resume "$out" --no-progress
   else
-    python train.py --algo ppo --no-residual --env "$env" --n-envs 64 --timesteps 500000 \
+    python train.py --algo ppo --no-residual --env "$env" --n-envs 64 --timesteps "${STEPS:-150000}" \
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
       --normalize-reward --action-repeat 10 --zero-init \
       --hp squash_output=true log_std_init=-3 sde_sample_freq=4 --out "$out" --no-progress
