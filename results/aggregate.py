@@ -39,7 +39,7 @@ LABELS = {
     "sgn_kf": "sgn law on Kalman-filter rates",
     "pd_kf": "tuned PD on Kalman-filter rates",
     "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
-    "ppo scratch": "**PPO from scratch, diagnosed recipe, 1.5M**",
+    "ppo scratch": "**PPO from scratch, diagnosed recipe, 1.5M env steps**",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",
     "sac residual": "residual SAC, 50k",

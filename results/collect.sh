@@ -12,6 +12,7 @@ copy() {  # copy <sweep dir> <suffix>
     dest="results/models/${base}${2}_s${seed}"
     mkdir -p "$dest"
     cp "$trial"/{config.json,best_model.zip,evaluations.json,summary.json} "$dest"/
+    if [ -f "$trial/best_vecnormalize.pkl" ]; then cp "$trial/best_vecnormalize.pkl" "$dest"/; fi  # --normalize runs
   done
 }
 copy runs/sweeps/results ""
