@@ -13,3 +13,7 @@ for task in RiserVessel3D RiserVessel3DRandom; do
     --out results/"$env"
 done
 python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version
+# learning curves of the from-scratch PPO runs (validation seeds 10000+, 3 training seeds)
+for task in RiserVessel3D RiserVessel3DRandom; do
+  python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch results/models/"$task"-v1_ppo_scratch_s*
+done
