@@ -115,6 +115,8 @@ def validate(args: argparse.Namespace) -> dict:
         (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
         (args.history >= 1, f"--history must be >= 1, got {args.history}"),
         (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
+        (args.action_repeat == 1 or not args.residual,
+         "--action-repeat needs --no-residual (a residual's base law acts every period)"),
         (args.eval_freq >= 1 and args.checkpoint_freq >= 1, "--eval-freq and --checkpoint-freq must be >= 1"),
         (args.eval_episodes >= 1, f"--eval-episodes must be >= 1, got {args.eval_episodes}"),
     ]

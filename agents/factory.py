@@ -88,6 +88,10 @@ def make_vec_env(
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
+    if residual and action_repeat != 1:
+        # the base law must act every control period; a held residual would hold the law too
+        raise ValueError(f"action_repeat must be 1 for a residual agent (its base law acts every period), got "
+                         f"{action_repeat}")  # fmt: skip
     if isinstance(history, bool) or not isinstance(history, int) or history < 1:
         raise ValueError(f"history must be an integer >= 1, got {history!r}")
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))

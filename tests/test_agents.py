@@ -222,6 +222,7 @@ def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
         (["--hp", "batch_size=big"], "expects a int"),
         (["--alpha", "2"], "--alpha"),
         (["--env-kwargs", "[1]"], "JSON object"),
+        (["--action-repeat", "5"], "--action-repeat needs --no-residual"),
         (["--resume", "/nonexistent"], "not a training run directory"),
     ],
 )
