@@ -83,7 +83,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     )
     parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    parser.add_argument("--force", action="store_true", help="overwrite an existing run directory")
+    parser.add_argument("--force", action="store_true",
+                        help="start over in a run directory that holds a run: its run files (config, "
+                             "checkpoints, evaluations, models, logs) are deleted first")  # fmt: skip
     return parser.parse_args(argv)
 
 
@@ -237,6 +239,24 @@ def make_callbacks(config: dict, run_dir: Path):
     return [checkpoint, BaselineEval()]
 
 
+#: What a run directory holds (``train``); ``--force`` deletes these and nothing else, so that a
+#: new run never inherits an old run's evaluations, best model or checkpoints.
+RUN_FILES = ("config.json", "evaluations.json", "summary.json", "best_model.zip", "final_model.zip",
+             "best_vecnormalize.pkl", "vecnormalize.pkl")  # fmt: skip
+RUN_DIRS = ("checkpoints", "tb")
+
+
+def clear_run(run_dir: Path) -> None:
+    """Delete a previous run's files from ``run_dir`` (only those :data:`RUN_FILES`, :data:`RUN_DIRS`)."""
+    import shutil
+
+    for name in RUN_FILES:
+        (run_dir / name).unlink(missing_ok=True)
+    for name in RUN_DIRS:
+        if (run_dir / name).is_dir():
+            shutil.rmtree(run_dir / name)
+
+
 def train(config: dict, resume: bool = False) -> Path:
     from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
@@ -307,7 +327,10 @@ def main(argv: list[str] | None = None) -> None:
         config["progress_bar"] = not args.no_progress
         train(config, resume=True)
         return
-    train(validate(args))
+    config = validate(args)
+    if args.force and (Path(config["out"]) / "config.json").exists():
+        clear_run(Path(config["out"]))
+    train(config)
 
 
 if __name__ == "__main__":

@@ -299,3 +299,22 @@ def test_action_repeat_trains_on_the_same_score_that_evaluation_reads(crash):
     np.testing.assert_allclose(total_r, total_p, rtol=1e-5)  # float32 rewards, summed differently
     with pytest.raises(ValueError, match="action_repeat"):
         make_sb3_vec_env(ENV, num_envs=1, action_repeat=0)
+
+
+def test_force_starts_over_without_the_old_runs_files(tmp_path):
+    out = _train(tmp_path, "ppo")
+    keep = out / "notes.txt"
+    keep.write_text("not a run file")
+    old = sorted(p.name for p in (out / "checkpoints").iterdir())
+    (out / "checkpoints" / "rl_model_99999_steps.zip").write_bytes(b"stale")
+    # a shorter run with --force: nothing of the old run may survive into the new one
+    train.main(["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--out", str(out), "--eval-freq", "128",
+                "--eval-episodes", "2", "--checkpoint-freq", "128", "--no-progress", "--force",
+                "--env-kwargs", json.dumps(SHORT), "--hp", "n_steps=64", "batch_size=64", "n_epochs=2"])  # fmt: skip
+    evaluations = json.loads((out / "evaluations.json").read_text())
+    assert [e["timesteps"] for e in evaluations] == [128]
+    checkpoints = sorted(p.name for p in (out / "checkpoints").iterdir())
+    assert "rl_model_99999_steps.zip" not in checkpoints and "rl_model_256_steps.zip" in old
+    assert "rl_model_256_steps.zip" not in checkpoints
+    assert json.loads((out / "config.json").read_text())["timesteps"] == 128
+    assert keep.read_text() == "not a run file"  # only run files are deleted
