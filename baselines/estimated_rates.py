@@ -78,7 +78,7 @@ class EstimatedRatesController(BoundaryPolicy):
         return velocity, slope_rate
 
     def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
-        self.estimator._check_dt(dt)
+        self.estimator.check_dt(dt)
         velocity, slope_rate = self.estimated_rates(m)
         force = self.law.force({**m, "velocity": velocity, "slope_rate": slope_rate}, dt)
         limits = self.limits.vector()

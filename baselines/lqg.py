@@ -44,6 +44,7 @@ package imports it.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import asdict, dataclass
@@ -69,6 +70,7 @@ __all__ = [
     "design_axis",
     "kalman_gains",
     "lq_optimal_cost",
+    "without_rate_term",
 ]
 
 #: Floors of the measurement noise the filter assumes [m, rad]: the nominal task's sensors are
@@ -173,6 +175,15 @@ class AxisDesign:
         return float(np.abs(np.linalg.eigvals(error)).max())
 
 
+def without_rate_term(Q: np.ndarray, N: np.ndarray, R: float, previous: int):
+    """The stage cost ``(Q, N, R)`` of an episode's first step, which has no rate term: the rate
+    weight is ``Q[previous, previous]`` (the previous action enters the stage cost only there)."""
+    rate = np.zeros(len(Q))
+    rate[previous] = 1.0
+    w = Q[previous, previous]
+    return Q - w * np.outer(rate, rate), N + w * rate, R - w
+
+
 def lq_optimal_cost(axes, displacement: np.ndarray, steps: int = 1000) -> float:
     """The least cost of ``steps`` control periods from ``displacement`` ``(3, N + 1)`` at rest,
     over every policy, on the linear model without loads and without actuator limits (the
@@ -184,12 +195,9 @@ def lq_optimal_cost(axes, displacement: np.ndarray, steps: int = 1000) -> float:
     for i, a in enumerate(axes):
         F, G, Q, N, R = a.F, a.G, a.Q, a.N, a.R
         P = np.zeros_like(F)
-        rate = np.zeros(len(F))
-        rate[a.n_x] = 1.0
         for k in range(steps - 1, -1, -1):
-            if k == 0:  # no rate cost on an episode's first step (Q's a_prev entry is w_du alone)
-                w = Q[a.n_x, a.n_x]
-                Q, N, R = Q - w * np.outer(rate, rate), N + w * rate, R - w
+            if k == 0:
+                Q, N, R = without_rate_term(Q, N, R, a.n_x)
             cross = G @ P @ F + N
             P = Q + F.T @ P @ F - np.outer(cross, cross) / (R + G @ P @ G)
             P = 0.5 * (P + P.T)
@@ -265,7 +273,7 @@ def design_axis(
     P = solve_discrete_are(F, G[:, None], Q, np.array([[R]]), s=N[:, None])
     P = 0.5 * (P + P.T)
     K = (G @ P @ F + N) / (R + G @ P @ G)
-    N0, R0 = N + w_du * prev, R - w_du  # the first step: no rate term
+    _, N0, R0 = without_rate_term(Q, N, R, n_x)  # the first step
     K0 = (G @ P @ F + N0) / (R0 + G @ P @ G)
 
     # the filter: z = [x, d], random-walk disturbances
@@ -372,7 +380,7 @@ def _designs(
     for axis in range(3):
         if axis == 1 and design.effort_scale[1] == design.effort_scale[0]:
             # q is p's model, cost and noise (the axes are alike at rest): reuse, renamed
-            designs.append(AxisDesign(**{**designs[0].__dict__, "axis": "q"}))
+            designs.append(dataclasses.replace(designs[0], axis="q"))
             continue
         designs.append(
             design_axis(
@@ -386,6 +394,12 @@ def _designs(
                 priors_d[axis],
             )  # fmt: skip
         )
+    for axis in designs:
+        if not axis.closed_loop_radius < 1.0:
+            raise ValueError(
+                f"LQG design is not stabilising on axis {axis.axis} (closed-loop spectral radius "
+                f"{axis.closed_loop_radius:.6g}); check the weights {weights} and {design}"
+            )
     return tuple(designs)
 
 
@@ -444,12 +458,6 @@ class LQGController(BoundaryPolicy):
             self.n_elements, self.control_dt, tuple(self.limits.vector()), self.weights, self.sensor_noise,
             self.design, self.randomization,
         )  # fmt: skip
-        for axis in self.axes:
-            if not axis.closed_loop_radius < 1.0:
-                raise ValueError(
-                    f"LQG design is not stabilising on axis {axis.axis} (closed-loop spectral radius "
-                    f"{axis.closed_loop_radius:.6g}); check the weights {self.weights} and {self.design}"
-                )
 
     @classmethod
     def from_env(cls, env, **kwargs):
@@ -514,12 +522,13 @@ class LQGController(BoundaryPolicy):
         self._state["previous_action"] = action
         self._state["step"] = self._state["step"] + 1
 
-    def _check_dt(self, dt: float) -> None:
+    def check_dt(self, dt: float) -> None:
+        """A ValueError unless ``dt`` is the control period the design is for."""
         if not math.isclose(dt, self.control_dt, rel_tol=1e-9):
             raise ValueError(f"{type(self).__name__} is designed for dt = control_dt = {self.control_dt} s, got {dt}")
 
     def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
-        self._check_dt(dt)
+        self.check_dt(dt)
         posteriors = self.filter_update(m)
         first = self._state["step"] == 0
         action = np.zeros((self._num_envs, 3))

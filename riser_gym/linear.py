@@ -14,7 +14,7 @@ profile at its nominal speed, along that axis), also held. The matrices are cent
 differences of :class:`riser_gym.RiserSimulator` itself around rest, batched in one call, so
 they are the simulator's scheme and not a second discretisation of the PDE; at rest the scheme
 is linear up to terms of second order in the perturbation, which the central differences
-cancel. ``tests/test_linear.py`` checks the model against the nonlinear simulator.
+cancel. ``tests/test_lqg.py`` checks the model against the nonlinear simulator.
 
 The full finite-difference state is kept (no modal reduction): with 100 elements an axis has
 200 states, small enough for the Riccati and Kalman equations (a few seconds), and nothing is
@@ -23,6 +23,7 @@ lost that a reduction would have to justify.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,8 +92,6 @@ def linearize(
     """
     params = RiserParams() if params is None else params
     n = n_elements
-    probe = RiserSimulator(params, n_elements=n, num_envs=1, vessel_disturbance="none", distributed_load="none")
-    probe.steps_for(control_dt)  # a whole multiple of the simulator's step, or a ValueError
     size = 2 * n  # per axis
     # envs: +-eps on each of the 3 * 2N state entries, +-force on each axis
     n_state = 3 * size
@@ -101,6 +100,7 @@ def linearize(
     sim = RiserSimulator(
         params, n_elements=n, num_envs=num, vessel_disturbance="none", distributed_load="none", backend="numpy"
     )
+    sim.steps_for(control_dt)  # a whole multiple of the simulator's step, or a ValueError
     x0 = np.zeros((num, 3, n + 1))
     v0 = np.zeros((num, 3, n + 1))
     force = np.zeros((num, 3))
@@ -125,19 +125,19 @@ def linearize(
     base = CurrentLoad()
     steady = {"modulation": 0.0, "lift_coefficient": 0.0}
     headings = (0.0, np.pi, 0.5 * np.pi, -0.5 * np.pi)
-    loads = [CurrentLoad(**{**_fields(base), **steady, "heading": h}) for h in headings]
+    loads = [dataclasses.replace(base, **steady, heading=h) for h in headings]
     load_sim = RiserSimulator(params, n_elements=n, num_envs=4, vessel_disturbance="none", distributed_load=loads)
     load_sim.reset(displacement=np.zeros((3, n + 1)))
     load_sim.advance(np.zeros(3), control_dt)
     load_after = np.stack([state_of(load_sim.displacement, load_sim.velocity, a) for a in range(3)], axis=1)
     load_columns = [(load_after[0, 0] - load_after[1, 0]) / 2.0, (load_after[2, 1] - load_after[3, 1]) / 2.0]
-    profile = L.load_profile(base, probe.s, probe.l, probe.h)[1:] * base.drag_coefficient
+    profile = L.load_profile(base, sim.s, sim.l, sim.h)[1:] * base.drag_coefficient
 
     weights = np.full(n, 1.0 / n)
     weights[-1] *= 0.5
     slope = np.zeros((2, size))
     slope[0, n - 1] = 1.0
-    slope[1, [n - 1, n - 2, n - 3]] = np.array([3.0, -4.0, 1.0]) / (2.0 * probe.h)
+    slope[1, [n - 1, n - 2, n - 3]] = np.array([3.0, -4.0, 1.0]) / (2.0 * sim.h)
     models = []
     for axis in range(3):
         A = jacobian[axis * size : (axis + 1) * size, axis].T
@@ -151,12 +151,8 @@ def linearize(
                 load_profile=profile.copy(),
                 C=slope,
                 weights=weights,
-                h=probe.h,
+                h=sim.h,
                 control_dt=float(control_dt),
             )  # fmt: skip
         )
     return tuple(models)
-
-
-def _fields(load: CurrentLoad) -> dict:
-    return {f: getattr(load, f) for f in load.__dataclass_fields__}

@@ -64,12 +64,9 @@ def stable_dt(params: RiserParams, n_elements: int) -> float:
 
 
 def _checked_bound(params: RiserParams, n_elements: int) -> float:
-    """:func:`stable_dt`, refusing plants whose bound is not a usable time step."""
-    with np.errstate(over="ignore"):
-        try:
-            bound = stable_dt(params, n_elements)
-        except (OverflowError, ZeroDivisionError):
-            bound = 0.0
+    """:func:`stable_dt`, refusing plants whose bound is not a usable time step (a float
+    overflow in it, ``T = 1e308``, gives a bound of 0)."""
+    bound = stable_dt(params, n_elements)
     if not math.isfinite(bound) or bound < MIN_STABLE_DT:
         raise ValueError(
             f"the stability bound of {params} on n_elements={n_elements} is {bound:.3g} s, below "
