@@ -222,7 +222,7 @@ def test_estimated_rates_on_noise_free_samples_track_the_true_rates():
         action = np.zeros(3)
         policy.estimator.filter_predict(action[None])
         observation, *_ = env.step(action.astype(np.float32))
-    assert policy.disturbance_bound_estimate is not None  # the law's states read through
+    assert policy.disturbance_bound_estimate.shape == (1, 3)  # the law's states read through
 
 
 # ---------------------------------------------------------------------- bad input
