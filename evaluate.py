@@ -55,6 +55,7 @@ def _label(name: str) -> str:
 
 
 def evaluate(args: argparse.Namespace) -> dict:
+    from agents.checkpoints import atomic_write_text
     from agents.evaluation import METRICS, run_episodes, summarize
     from agents.factory import POLICY_NAMES, check_env_id, load_policy, read_run_config
 
@@ -70,20 +71,32 @@ def evaluate(args: argparse.Namespace) -> dict:
         if name not in POLICY_NAMES:
             try:
                 read_run_config(name)
+                check_model_file(name)
             except ValueError as error:
                 _fail(f"policy {name!r}: must be one of {sorted(POLICY_NAMES)} or a run directory ({error})")
     names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:  # a read-only or impossible --out fails now, not after the episodes are computed
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(out / ".writable", "")
+        (out / ".writable").unlink()
+    except OSError as error:
+        _fail(f"cannot write --out {out}: {error}")
 
     results, traces, walls = {}, {}, {}
     for name in names:
         start = time.perf_counter()
-        policy, venv = load_policy(name, args.env, args.episodes, env_kwargs)
-        metrics, trace = run_episodes(policy, venv, args.seed)
+        try:
+            policy, venv = load_policy(name, args.env, args.episodes, env_kwargs)
+            metrics, trace = run_episodes(policy, venv, args.seed)
+        except Exception as error:  # a model that fails to load: keep what was scored so far
+            write_episodes(out / "episodes.csv", results, args.seed)
+            _fail(f"policy {name!r} failed ({type(error).__name__}: {error}); the {len(results)} policies scored "
+                  f"before it are in {out / 'episodes.csv'}")  # fmt: skip
         venv.close()
         walls[name] = time.perf_counter() - start
         results[name], traces[name] = metrics, trace
+        write_episodes(out / "episodes.csv", results, args.seed)  # as it goes
 
     reference = results[REFERENCE]["score"]
     summary = {"env": args.env, "episodes": args.episodes, "seeds": [args.seed, args.seed + args.episodes - 1],
@@ -94,15 +107,9 @@ def evaluate(args: argparse.Namespace) -> dict:
         entry["wall_s"] = walls[name]
         summary["policies"][_label(name)] = entry
 
-    with open(out / "episodes.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["policy", "seed", *METRICS])
-        for name in names:
-            for k in range(args.episodes):
-                writer.writerow([_label(name), args.seed + k, *(f"{results[name][m][k]:.8g}" for m in METRICS)])
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1))
     table = markdown_table(summary)
-    (out / "summary.md").write_text(table + "\n")
+    atomic_write_text(out / "summary.md", table + "\n")
     print(table)
     if not args.no_plots:
         plot(summary, {_label(n): traces[n] for n in names if args.trace is None or n in args.trace}, out)
@@ -110,6 +117,40 @@ def evaluate(args: argparse.Namespace) -> dict:
         f"\nwrote {out}/episodes.csv, summary.json, summary.md" + ("" if args.no_plots else ", scores.png, traces.png")
     )
     return summary
+
+
+def check_model_file(run_dir: str) -> None:
+    """A run directory's model zip is readable (its CRCs match); checked before any work, so
+    that a corrupt model fails at once instead of after the other policies' episodes."""
+    import zipfile
+
+    for name in ("best_model.zip", "final_model.zip"):
+        path = Path(run_dir) / name
+        if path.is_file():
+            try:
+                with zipfile.ZipFile(path) as archive:
+                    bad = archive.testzip()
+            except (OSError, zipfile.BadZipFile) as error:
+                raise ValueError(f"{path} is not a readable model zip ({error})") from None
+            if bad is not None:
+                raise ValueError(f"{path} is corrupt (the CRC of {bad} does not match)")
+            return
+
+
+def write_episodes(path: Path, results: dict, seed: int) -> None:
+    """Every scored policy's per-episode metrics as CSV (written atomically)."""
+    import io
+
+    from agents.checkpoints import atomic_write_text
+    from agents.evaluation import METRICS
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer)
+    writer.writerow(["policy", "seed", *METRICS])
+    for name, metrics in results.items():
+        for k in range(len(metrics["score"])):
+            writer.writerow([_label(name), seed + k, *(f"{metrics[m][k]:.8g}" for m in METRICS)])
+    atomic_write_text(path, buffer.getvalue())
 
 
 def _fmt(stat: dict, scale: float = 1.0, digits: int = 3) -> str:

@@ -10,9 +10,17 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from dataclasses import dataclass
 
-__all__ = ["ALGORITHMS", "RESIDUAL_ALPHA", "TASK_OVERRIDES", "default_hyperparameters", "parse_overrides"]
+__all__ = [
+    "ALGORITHMS",
+    "RESIDUAL_ALPHA",
+    "TASK_OVERRIDES",
+    "check_hyperparameters",
+    "default_hyperparameters",
+    "parse_overrides",
+]
 
 
 @dataclass(frozen=True)
@@ -106,7 +114,9 @@ def parse_overrides(algo: str, items: list[str]) -> dict:
             if isinstance(default, tuple):
                 value = [int(v) for v in json.loads(raw)] if raw.startswith("[") else [int(v) for v in raw.split(",")]
             elif isinstance(default, bool):
-                value = raw.lower() in ("1", "true", "yes")
+                if raw.lower() not in _BOOLEANS:
+                    raise ValueError
+                value = _BOOLEANS[raw.lower()]
             elif isinstance(default, int):
                 value = int(raw)
             elif isinstance(default, float):
@@ -116,4 +126,63 @@ def parse_overrides(algo: str, items: list[str]) -> dict:
         except ValueError:
             raise ValueError(f"--hp {key} expects a {type(default).__name__}, got {raw!r}") from None
         out[key] = value
+    check_hyperparameters(algo, out)
     return out
+
+
+_BOOLEANS = {"true": True, "1": True, "yes": True, "false": False, "0": False, "no": False}
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _whole(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _sac_ent_coef(v) -> bool:
+    if isinstance(v, str):
+        head, _, tail = v.partition("_")
+        if head == "auto":
+            try:
+                return not tail or float(tail) > 0
+            except ValueError:
+                return False
+        try:
+            v = float(v)
+        except ValueError:
+            return False
+    return _finite(v) and v >= 0
+
+
+#: The allowed range of every hyperparameter: ``{field: (check, what is allowed)}``.
+_RANGES = {
+    "learning_rate": (lambda v: _finite(v) and v > 0, "a finite number > 0"),
+    "n_steps": (lambda v: _whole(v) and v >= 2, "an integer >= 2"),
+    "batch_size": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "n_epochs": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "gamma": (lambda v: _finite(v) and 0 < v <= 1, "in (0, 1]"),
+    "gae_lambda": (lambda v: _finite(v) and 0 <= v <= 1, "in [0, 1]"),
+    "clip_range": (lambda v: _finite(v) and v > 0, "a finite number > 0"),
+    "ent_coef": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
+    "log_std_init": (lambda v: _finite(v) and -20 <= v <= 2, "in [-20, 2]"),
+    "sde_sample_freq": (lambda v: _whole(v) and (v == -1 or v >= 1), "-1 (once per rollout) or an integer >= 1"),
+    "net_arch": (lambda v: len(v) >= 1 and all(_whole(n) and n >= 1 for n in v), "one or more layer sizes >= 1"),
+    "buffer_size": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "learning_starts": (lambda v: _whole(v) and v >= 0, "an integer >= 0"),
+    "tau": (lambda v: _finite(v) and 0 < v <= 1, "in (0, 1]"),
+    "train_freq": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "gradient_steps": (lambda v: _whole(v) and (v == -1 or v >= 1), "-1 (as many as env steps) or an integer >= 1"),
+    "target_entropy": (_finite, "a finite number"),
+    "action_noise_std": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
+}
+_RANGES_BY_ALGO = {"sac": {"ent_coef": (_sac_ent_coef, "'auto', 'auto_<initial value > 0>' or a number >= 0")}}
+
+
+def check_hyperparameters(algo: str, values: dict) -> None:
+    """A clear error naming the first hyperparameter of ``values`` outside its range."""
+    for key, value in values.items():
+        check, allowed = _RANGES_BY_ALGO.get(algo, {}).get(key) or _RANGES.get(key, (lambda v: True, ""))
+        if not check(value):
+            raise ValueError(f"--hp {key} must be {allowed} for {algo}, got {value!r}")

@@ -376,53 +376,6 @@ def _attempts(log: Path) -> int:
     return sum(line.startswith(_ATTEMPT) for line in log.read_text(errors="replace").splitlines())
 
 
-def _checkpoint_parts(checkpoints: Path, steps: int) -> list[Path]:
-    """The files one checkpoint of ``train.py`` may have: the model, the replay buffer (SAC,
-    TD3) and the observation normaliser's statistics."""
-    names = ["rl_model_{}_steps.zip", "rl_model_replay_buffer_{}_steps.pkl", "rl_model_vecnormalize_{}_steps.pkl"]
-    return [checkpoints / name.format(steps) for name in names]
-
-
-def _intact(checkpoints: Path, steps: int) -> bool:
-    import pickle
-    import zipfile
-
-    model, *pickles = _checkpoint_parts(checkpoints, steps)
-    try:
-        with zipfile.ZipFile(model) as archive:
-            if archive.testzip() is not None:
-                return False
-        for part in pickles:
-            if part.exists():
-                with open(part, "rb") as handle:
-                    pickle.load(handle)
-        return True
-    except Exception:  # a checkpoint cut short by a kill: zip or pickle errors of every kind
-        return False
-
-
-def set_aside_broken_checkpoints(run_dir: Path) -> list[Path]:
-    """Move the newest checkpoints that a kill cut short (model, replay buffer, normaliser) to
-    ``checkpoints/broken/``, so that ``train.py --resume`` takes the newest intact one."""
-    moved = []
-    pattern = re.compile(r"rl_model_(\d+)_steps\.zip")
-    found = [
-        (int(m.group(1)), p)
-        for p in (run_dir / "checkpoints").glob("rl_model_*_steps.zip")
-        if (m := pattern.fullmatch(p.name))
-    ]
-    for steps, _ in sorted(found, reverse=True):
-        if _intact(run_dir / "checkpoints", steps):
-            break
-        broken = run_dir / "checkpoints" / "broken"
-        broken.mkdir(exist_ok=True)
-        for part in _checkpoint_parts(run_dir / "checkpoints", steps):
-            if part.exists():
-                part.replace(broken / part.name)
-                moved.append(part)
-    return moved
-
-
 def _run_logged(argv: list[str], log: Path, threads: int, run_dir: Path, fault: bool) -> None:
     """Run ``python <argv>`` through :func:`child_main`, appending stdout and stderr to ``log``."""
     env = dict(os.environ)
@@ -469,19 +422,17 @@ def child_main() -> None:
             os._exit(1)  # the parent died before prctl took effect
     fault_dir = os.environ.get(FAULT_ENV)
     if fault_dir:
-        from stable_baselines3.common.callbacks import CheckpointCallback
+        from agents import checkpoints
 
-        original = CheckpointCallback._on_step
+        original = checkpoints.write_checkpoint
 
-        def on_step_then_die(self) -> bool:
-            result = original(self)
-            if self.n_calls % self.save_freq == 0:  # a checkpoint (and replay buffer) was just written
-                Path(fault_dir, FAULT_MARKER).write_text(f"exited after the checkpoint at {self.num_timesteps}\n")
-                print(f"sweep test fault: exiting hard after the checkpoint at step {self.num_timesteps}", flush=True)
-                os._exit(75)
-            return result
+        def write_then_die(*args, **kwargs):
+            written = original(*args, **kwargs)
+            Path(fault_dir, FAULT_MARKER).write_text(f"exited after the checkpoint at {written.steps}\n")
+            print(f"sweep test fault: exiting hard after the checkpoint at step {written.steps}", flush=True)
+            os._exit(75)
 
-        CheckpointCallback._on_step = on_step_then_die
+        checkpoints.write_checkpoint = write_then_die
     script = sys.argv[1]
     sys.argv = sys.argv[1:]
     runpy.run_path(script, run_name="__main__")
@@ -496,8 +447,7 @@ def run_trial(trial: dict, threads: int = 1) -> dict:
     (run_dir / "trial.json").write_text(json.dumps(trial, indent=1))
     start = time.perf_counter()
     if not _training_done(run_dir):
-        if (run_dir / "config.json").is_file():
-            set_aside_broken_checkpoints(run_dir)
+        if (run_dir / "config.json").is_file():  # train.py sets aside checkpoints a kill cut short
             argv = [str(REPO_ROOT / "train.py"), "--resume", str(run_dir), "--no-progress"]
         else:
             argv = [str(REPO_ROOT / "train.py"), *train_argv(trial["train"], trial["hp"], run_dir)]
@@ -539,12 +489,10 @@ def trial_row(
     if summary.is_file():
         row["timesteps"] = json.loads(summary.read_text()).get("timesteps", "")
     elif (run_dir / "checkpoints").is_dir():
-        from_files = [
-            int(m.group(1))
-            for p in (run_dir / "checkpoints").glob("rl_model_*_steps.zip")
-            if (m := re.fullmatch(r"rl_model_(\d+)_steps\.zip", p.name))
-        ]
-        row["timesteps"] = f"{max(from_files)} (checkpoint)" if from_files else ""
+        from agents.checkpoints import newest_complete
+
+        newest, _ = newest_complete(run_dir / "checkpoints")
+        row["timesteps"] = f"{newest.steps} (checkpoint)" if newest is not None else ""
     evaluation = run_dir / "eval" / "summary.json"
     if evaluation.is_file():
         policies = json.loads(evaluation.read_text())["policies"]

@@ -9,6 +9,7 @@ import pytest
 
 import evaluate
 import train
+from agents.checkpoints import find_checkpoints
 from agents.factory import ALGORITHM_CLASSES, make_vec_env
 from agents.residual import ResidualVecEnv
 
@@ -140,7 +141,7 @@ def test_training_saves_and_reloads(tmp_path, algo):
     config = json.loads((out / "config.json").read_text())
     assert config["algo"] == algo and config["versions"]["riser_gym"]
     assert (out / "final_model.zip").is_file() and (out / "best_model.zip").is_file()
-    assert list((out / "checkpoints").glob("rl_model_*_steps.zip"))
+    assert [c.steps for c in find_checkpoints(out / "checkpoints")] == [128]  # at the start of each rollout
     assert list((out / "tb").iterdir())  # TensorBoard events
     evaluations = json.loads((out / "evaluations.json").read_text())
     assert [e["timesteps"] for e in evaluations][0] >= 128
@@ -161,8 +162,7 @@ def test_resume_continues_the_step_count(tmp_path):
     train.main(["--resume", str(out), "--no-progress"])
     model = ALGORITHM_CLASSES["sac"].load(out / "final_model.zip", device="cpu")
     assert model.num_timesteps == 512
-    steps = sorted(int(p.stem.split("_")[2]) for p in (out / "checkpoints").glob("rl_model_*_steps.zip"))
-    assert steps[-1] == 512 and 256 in steps
+    assert [c.steps for c in find_checkpoints(out / "checkpoints")] == [384, 256]  # the newest two are kept
 
 
 def test_reward_normalisation_trains_on_scaled_rewards_and_evaluates_on_raw_ones(tmp_path):
@@ -306,15 +306,14 @@ def test_force_starts_over_without_the_old_runs_files(tmp_path):
     keep = out / "notes.txt"
     keep.write_text("not a run file")
     old = sorted(p.name for p in (out / "checkpoints").iterdir())
-    (out / "checkpoints" / "rl_model_99999_steps.zip").write_bytes(b"stale")
+    (out / "checkpoints" / "step_000000099999").mkdir()
     # a shorter run with --force: nothing of the old run may survive into the new one
     train.main(["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--out", str(out), "--eval-freq", "128",
                 "--eval-episodes", "2", "--checkpoint-freq", "128", "--no-progress", "--force",
                 "--env-kwargs", json.dumps(SHORT), "--hp", "n_steps=64", "batch_size=64", "n_epochs=2"])  # fmt: skip
     evaluations = json.loads((out / "evaluations.json").read_text())
     assert [e["timesteps"] for e in evaluations] == [128]
-    checkpoints = sorted(p.name for p in (out / "checkpoints").iterdir())
-    assert "rl_model_99999_steps.zip" not in checkpoints and "rl_model_256_steps.zip" in old
-    assert "rl_model_256_steps.zip" not in checkpoints
+    assert old == ["step_000000000128"]
+    assert not (out / "checkpoints").exists()  # 128 steps: one rollout, no checkpoint
     assert json.loads((out / "config.json").read_text())["timesteps"] == 128
     assert keep.read_text() == "not a run file"  # only run files are deleted

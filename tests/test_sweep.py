@@ -7,7 +7,6 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import zipfile
 from pathlib import Path
 
 import pytest
@@ -17,6 +16,7 @@ pytest.importorskip("yaml")
 
 import train  # noqa: E402
 from agents import sweep  # noqa: E402
+from agents.checkpoints import find_checkpoints  # noqa: E402
 
 SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"
 
@@ -50,7 +50,7 @@ def local_ray():
 
 
 def _checkpoint_steps(run_dir: Path) -> list[int]:
-    return sorted(int(p.stem.split("_")[2]) for p in (run_dir / "checkpoints").glob("rl_model_*_steps.zip"))
+    return sorted(c.steps for c in find_checkpoints(run_dir / "checkpoints"))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -105,19 +105,6 @@ def test_bad_sweep_files_fail_before_any_work(tmp_path, change, message):
     assert not (tmp_path / "out").exists()
 
 
-def test_broken_checkpoints_are_set_aside(tmp_path):
-    checkpoints = tmp_path / "checkpoints"
-    checkpoints.mkdir()
-    with zipfile.ZipFile(checkpoints / "rl_model_128_steps.zip", "w") as archive:
-        archive.writestr("data", "x" * 1000)
-    whole = (checkpoints / "rl_model_128_steps.zip").read_bytes()
-    (checkpoints / "rl_model_256_steps.zip").write_bytes(whole[: len(whole) // 2])  # killed while saving
-    (checkpoints / "rl_model_replay_buffer_256_steps.pkl").write_bytes(b"\x80\x04")
-    moved = sweep.set_aside_broken_checkpoints(tmp_path)
-    assert sorted(p.name for p in moved) == ["rl_model_256_steps.zip", "rl_model_replay_buffer_256_steps.pkl"]
-    assert train.latest_checkpoint(tmp_path)[1] == 128
-
-
 def test_the_package_does_not_import_ray_or_yaml():
     code = ("import sys, riser_gym, baselines, agents, agents.factory, train, evaluate; "
             "print(sorted({'ray', 'yaml'} & set(sys.modules)))")  # fmt: skip
@@ -141,10 +128,10 @@ def test_sweep_retries_a_killed_trial_from_its_checkpoint_and_skips_finished_one
     killed = out / "sac"
     log = (killed / "train.log").read_text()
     assert "exiting hard after the checkpoint at step 128" in log  # the first attempt died mid-way
-    assert "resuming" in log and "from step 128 (rl_model_128_steps.zip)" in log  # the retry took its checkpoint
+    assert "resuming" in log and "from step 128 (step_000000000128)" in log  # the retry took its checkpoint
     assert "--resume" in log.splitlines()[[i for i, x in enumerate(log.splitlines()) if "attempt 2" in x][0]]
     assert json.loads((killed / "summary.json").read_text())["timesteps"] == 256
-    assert _checkpoint_steps(killed) == [128, 256]
+    assert _checkpoint_steps(killed) == [128]  # rollouts start at 0, 128 (SAC: every step); the run ends at 256
     for name in ("ppo", "sac"):
         summary = json.loads((out / name / "eval" / "summary.json").read_text())
         assert summary["seeds"] == [20000, 20001]
@@ -176,7 +163,7 @@ def test_an_interrupted_sweep_loses_nothing_when_rerun(tmp_path, local_ray):
 
     (row,) = sweep.run_sweep(spec, out, echo=lambda line: None)  # the same command again
     assert row["status"] == "done" and row["attempts"] == 2 and row["timesteps"] == 256
-    assert "from step 128 (rl_model_128_steps.zip)" in (out / "ppo" / "train.log").read_text()
+    assert "from step 128 (step_000000000128)" in (out / "ppo" / "train.log").read_text()
 
 
 def test_tune_search_writes_the_best_config_and_restores(tmp_path, local_ray):
