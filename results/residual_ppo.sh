@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Residual PPO on a base law (default: the paper's adaptive law) with the from-scratch recipe of
+# results/scratch_ppo.sh where it applies: reward normalisation while training, tanh-squashed
+# actions, a zero-initialised action head (the untrained agent is the base law), quiet gSDE
+# exploration (log std -3) resampled every 4 steps, 64 envs. No action repeat: the base law
+# acts every 0.1 s period. STEPS env steps per run (default 1000000). Resumable: a run
+# directory that exists is continued to its own budget.
+# Usage: [STEPS=n] [BASE=adaptive] bash results/residual_ppo.sh <env id> <seed> [<seed> ...]
+set -euo pipefail
+env="$1"; shift
+base="${BASE:-adaptive}"
+extra=()
+case "$env" in *Random*) extra=(--normalize) ;; esac
+for seed in "$@"; do
+  out="runs/residual_ppo/${env}_ppo_residual_${base}_s${seed}"
+  if [ -f "$out/config.json" ]; then
+    python train.py --resume "$out" --no-progress
+  else
+    python train.py --algo ppo --residual --base "$base" --env "$env" --n-envs 64 --timesteps "${STEPS:-1000000}" \
+      --eval-freq 100000 --eval-episodes 4 --checkpoint-freq 100000 --seed "$seed" \
+      --normalize-reward "${extra[@]}" --hp squash_output=true log_std_init=-3 sde_sample_freq=4 \
+      --out "$out" --no-progress
+  fi
+done
