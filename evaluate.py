@@ -130,8 +130,11 @@ def check_model_file(run_dir: str) -> None:
             try:
                 with zipfile.ZipFile(path) as archive:
                     bad = archive.testzip()
+                    names = archive.namelist()
             except (OSError, zipfile.BadZipFile) as error:
                 raise ValueError(f"{path} is not a readable model zip ({error})") from None
+            if "data" not in names:  # a cut-short SB3 zip can still read as the torch zip nested in it
+                raise ValueError(f"{path} is not a readable model zip (no SB3 'data' entry)")
             if bad is not None:
                 raise ValueError(f"{path} is corrupt (the CRC of {bad} does not match)")
             return

@@ -120,6 +120,12 @@ def validate(args: argparse.Namespace) -> dict:
         _fail(str(error))
     if not isinstance(env_kwargs, dict):
         _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    try:  # the task's own checks of its keyword arguments (cheap: no step is taken)
+        from riser_gym.envs.sb3 import make_sb3_vec_env
+
+        make_sb3_vec_env(args.env, 1, **env_kwargs).close()
+    except (ValueError, TypeError) as error:
+        _fail(f"--env-kwargs: {error}")
     if args.alpha is None:
         args.alpha = RESIDUAL_ALPHA[args.algo]
     checks = [

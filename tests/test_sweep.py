@@ -5,6 +5,7 @@ sweep picked up by rerunning it, and a tiny Ray Tune search."""
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -95,11 +96,14 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
         ({"grid": {"algo": []}}, "non-empty list"),
         ({"evaluate": {"episodes": 2, "seeds": 1}}, "unknown key 'seeds'"),
         ({"_test_fault": ["nosuch"]}, "names no trial"),
+        ({"grid": {"algo": ["ppo"], "hp.gamma": [2.0]}}, "--hp gamma must be in (0, 1]"),
+        ({"grid": {"algo": ["ppo"], "hp.net_arch": [[-1]]}}, "--hp net_arch must be one or more layer sizes"),
+        ({"train": {"env_kwargs": {"n_elements": 3}}}, "n_elements must be >= 4"),
     ],
 )
 def test_bad_sweep_files_fail_before_any_work(tmp_path, change, message):
     spec = {**_spec("bad"), **change}
-    with pytest.raises(sweep.SpecError, match=message):
+    with pytest.raises(sweep.SpecError, match=re.escape(message)):
         sweep.check_spec(spec)
         sweep.run_sweep(spec, tmp_path / "out")
     assert not (tmp_path / "out").exists()
