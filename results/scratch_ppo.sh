@@ -7,19 +7,25 @@
 # 2-core machine). Resumable: a run directory that exists is continued to its own budget.
 # On the random task the observations are normalised too (--normalize): its initial slope rates
 # reach 40 observation units, and without it the recipe degrades there (119 to 212).
-# Usage: [STEPS=n] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
+# REPEAT (default 10) and GAMMA (default 0.99) change the decision interval and the discount
+# (the run directory's name then says so); STEPS stays in decisions.
+# Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
 set -euo pipefail
 env="$1"; shift
 extra=()
 case "$env" in *Random*) extra=(--normalize) ;; esac
+repeat="${REPEAT:-10}"; gamma="${GAMMA:-0.99}"
+variant=""
+[ "$repeat" = 10 ] || variant="${variant}_repeat${repeat}"
+[ "$gamma" = 0.99 ] || variant="${variant}_gamma${gamma}"
 for seed in "$@"; do
-  out="runs/scratch_ppo/${env}_ppo_scratch_s${seed}"
+  out="runs/scratch_ppo/${env}_ppo_scratch${variant}_s${seed}"
   if [ -f "$out/config.json" ]; then
     python train.py --resume "$out" --no-progress
   else
     python train.py --algo ppo --no-residual --env "$env" --n-envs 64 --timesteps "${STEPS:-200000}" \
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
-      --normalize-reward "${extra[@]}" --action-repeat 10 --zero-init \
-      --hp squash_output=true log_std_init=-3 sde_sample_freq=4 --out "$out" --no-progress
+      --normalize-reward "${extra[@]}" --action-repeat "$repeat" --zero-init \
+      --hp squash_output=true log_std_init=-3 sde_sample_freq=4 gamma="$gamma" --out "$out" --no-progress
   fi
 done
