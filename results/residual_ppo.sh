@@ -5,14 +5,16 @@
 # exploration (log std -3) resampled every 4 steps, 64 envs. No action repeat: the base law
 # acts every 0.1 s period. STEPS env steps per run (default 1000000). Resumable: a run
 # directory that exists is continued to its own budget.
-# Usage: [STEPS=n] [BASE=adaptive] bash results/residual_ppo.sh <env id> <seed> [<seed> ...]
+# ALPHA sets the residual's size (default: PPO's 0.5; the run directory's name then says so).
+# Usage: [STEPS=n] [BASE=adaptive] [ALPHA=a] bash results/residual_ppo.sh <env id> <seed> [<seed> ...]
 set -euo pipefail
 env="$1"; shift
 base="${BASE:-adaptive}"
-extra=()
-case "$env" in *Random*) extra=(--normalize) ;; esac
+extra=(); variant=""
+if [ -n "${ALPHA:-}" ]; then extra+=(--alpha "$ALPHA"); variant="_alpha${ALPHA}"; fi
+case "$env" in *Random*) extra+=(--normalize) ;; esac
 for seed in "$@"; do
-  out="runs/residual_ppo/${env}_ppo_residual_${base}_s${seed}"
+  out="runs/residual_ppo/${env}_ppo_residual_${base}${variant}_s${seed}"
   if [ -f "$out/config.json" ]; then
     python train.py --resume "$out" --no-progress
   else
