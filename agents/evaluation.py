@@ -1,6 +1,6 @@
 """Score policies on seeded episodes: the env's primary score and physical metrics.
 
-Every policy speaks SB3's ``predict`` (STYLE.md 9), so one loop scores the baselines and
+Every policy speaks SB3's ``predict`` (docs/baselines.md), so one loop scores the baselines and
 trained agents alike. Episodes run in parallel on one batched SB3 VecEnv, env ``i`` seeded
 with ``seed + i``; each env's first episode is scored.
 

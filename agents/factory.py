@@ -27,6 +27,8 @@ __all__ = [
     "load_policy",
     "make_model",
     "make_vec_env",
+    "model_files",
+    "read_run_config",
     "zero_init_action_head",
 ]
 
@@ -201,21 +203,47 @@ def read_run_config(run_dir: str | Path) -> dict:
     return json.loads(path.read_text())
 
 
+def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
+    """``(run_dir, model_zip, normaliser_or_None)`` of a ``train.py`` run directory (its best
+    model if it kept one, else its final model) or of an SB3 model zip inside a run directory
+    (``best_model.zip``, ``final_model.zip`` or any other zip there), with clear errors when
+    the run's ``config.json`` or a normaliser the run needs is missing."""
+    path = Path(name)
+    if path.suffix == ".zip":
+        if not path.is_file():
+            raise ValueError(f"no model zip {path}")
+        run_dir, model_path = path.parent, path
+        if not (run_dir / "config.json").is_file():
+            raise ValueError(f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
+                             "env stack it was trained on")  # fmt: skip
+    elif path.is_dir():
+        run_dir = path
+        read_run_config(run_dir)
+        model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
+        if model_path is None:
+            raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
+    else:
+        raise ValueError(f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "
+                         f"zip, got {str(name)!r}")  # fmt: skip
+    stem = model_path.name.removesuffix(".zip")
+    candidates = {"best_model": "best_vecnormalize.pkl", "final_model": "vecnormalize.pkl"}
+    stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
+    config = read_run_config(run_dir)
+    if config.get("normalize", False) and not stats.is_file():
+        raise ValueError(f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
+                         f"be beside it in {run_dir}")  # fmt: skip
+    return run_dir, model_path, stats if stats.is_file() else None
+
+
 def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = None):
-    """``(policy, venv)`` for a baseline name (``zero, pd, sgn, adaptive``) or a run directory
-    of ``train.py`` (its best model if it kept one, else its final model), with the env stack
-    the policy expects."""
+    """``(policy, venv)`` for a baseline name (``zero, pd, sgn, adaptive, ...``), a run directory
+    of ``train.py`` or an SB3 model zip in one (:func:`model_files`), with the env stack the
+    policy expects."""
     if name in POLICY_NAMES:
         venv = make_vec_env(env_id, n_envs, env_kwargs)
         return POLICY_NAMES[name].from_env(venv), venv
-    run_dir = Path(name)
-    if not run_dir.is_dir():
-        raise ValueError(f"policy must be one of {sorted(POLICY_NAMES)} or a train.py run directory, got {name!r}")
+    run_dir, model_path, stats = model_files(name)
     config = read_run_config(run_dir)
-    model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
-    if model_path is None:
-        raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
-    stats = run_dir / ("best_vecnormalize.pkl" if model_path.name == "best_model.zip" else "vecnormalize.pkl")
     merged_kwargs = dict(config.get("env_kwargs") or {})
     merged_kwargs.update(env_kwargs or {})
     venv = make_vec_env(

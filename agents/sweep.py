@@ -66,7 +66,6 @@ __all__ = [
     "write_summary",
 ]
 
-REPO_ROOT = Path(__file__).resolve().parents[1]  # holds train.py and evaluate.py
 REFERENCE = "adaptive"
 #: Test-only: trials named here exit hard (``os._exit``) right after their first checkpoint on
 #: their first attempt, as a killed machine would; a marker file makes it happen once.
@@ -290,11 +289,8 @@ def _validate_train(train: dict, hp: dict, name: str) -> None:
     import contextlib
     import io
 
-    sys.path.insert(0, str(REPO_ROOT))
-    try:
-        import train as train_script
-    finally:
-        sys.path.pop(0)
+    from agents.cli import train as train_script
+
     stderr = io.StringIO()
     try:
         with contextlib.redirect_stderr(stderr):
@@ -390,9 +386,10 @@ def _run_logged(argv: list[str], log: Path, threads: int, run_dir: Path, fault: 
     command = [sys.executable, "-c", "import agents.sweep as s; s.child_main()", *argv]
     with open(log, "a") as handle:
         stamp = time.strftime("%Y-%m-%d %H:%M:%S")
-        handle.write(f"{_ATTEMPT}{_attempts(log) + 1} at {stamp} on {socket.gethostname()}: python {' '.join(argv)}\n")
+        host = socket.gethostname()
+        handle.write(f"{_ATTEMPT}{_attempts(log) + 1} at {stamp} on {host}: python -m {' '.join(argv)}\n")
         handle.flush()
-        process = subprocess.Popen(command, stdout=handle, stderr=subprocess.STDOUT, cwd=REPO_ROOT, env=env)
+        process = subprocess.Popen(command, stdout=handle, stderr=subprocess.STDOUT, env=env)
         try:
             code = process.wait()
         finally:  # cancelled or interrupted: take the child down with us
@@ -401,9 +398,9 @@ def _run_logged(argv: list[str], log: Path, threads: int, run_dir: Path, fault: 
                 process.wait()
     if code != 0:
         raise TrialError(
-            f"{Path(argv[0]).name} exited with {code} (signal {-code})"
+            f"{argv[0]} exited with {code} (signal {-code})"
             if code < 0
-            else f"{Path(argv[0]).name} exited with {code}; see {log}"
+            else f"{argv[0]} exited with {code}; see {log}"
         )
 
 
@@ -433,9 +430,9 @@ def child_main() -> None:
             os._exit(75)
 
         checkpoints.write_checkpoint = write_then_die
-    script = sys.argv[1]
-    sys.argv = sys.argv[1:]
-    runpy.run_path(script, run_name="__main__")
+    module = sys.argv[1]
+    sys.argv = [module.rsplit(".", 1)[-1] + ".py", *sys.argv[2:]]
+    runpy.run_module(module, run_name="__main__", alter_sys=True)
 
 
 def run_trial(trial: dict, threads: int = 1) -> dict:
@@ -448,13 +445,13 @@ def run_trial(trial: dict, threads: int = 1) -> dict:
     start = time.perf_counter()
     if not _training_done(run_dir):
         if (run_dir / "config.json").is_file():  # train.py sets aside checkpoints a kill cut short
-            argv = [str(REPO_ROOT / "train.py"), "--resume", str(run_dir), "--no-progress"]
+            argv = ["agents.cli.train", "--resume", str(run_dir), "--no-progress"]
         else:
-            argv = [str(REPO_ROOT / "train.py"), *train_argv(trial["train"], trial["hp"], run_dir)]
+            argv = ["agents.cli.train", *train_argv(trial["train"], trial["hp"], run_dir)]
         _run_logged(argv, run_dir / "train.log", threads, run_dir, trial.get("test_fault", False))
     partial = run_dir / "eval.partial"
     shutil.rmtree(partial, ignore_errors=True)
-    _run_logged([str(REPO_ROOT / "evaluate.py"), *evaluate_argv(trial)], run_dir / "eval.log", threads, run_dir, False)
+    _run_logged(["agents.cli.evaluate", *evaluate_argv(trial)], run_dir / "eval.log", threads, run_dir, False)
     shutil.rmtree(run_dir / "eval", ignore_errors=True)
     partial.replace(run_dir / "eval")  # done, atomically
     return trial_row(trial, ran=True, wall_s=time.perf_counter() - start)

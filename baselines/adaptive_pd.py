@@ -14,7 +14,7 @@ The adaptive part already feeds back the top velocity with ``2 kappa`` (4e6 N s/
 more than the env's score wants of a PD law (the tuned PD's ``kd`` is 2.74e6 on the nominal
 task, 1.33e6 on the random one); a PD term can only add to it, so the tuned ``kd`` on p, q is
 zero and the law scores a little above the tuned PD on the nominal task and well above it on
-the noisy random task, while beating the adaptive law alone on both (README, "Baselines").
+the noisy random task, while beating the adaptive law alone on both (docs/baselines.md).
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ from riser_gym.measurements import ForceLimits, ObservationScales
 __all__ = ["PD_GAINS", "TUNED_KD", "TUNED_KP", "PDController", "ZeroController", "task_preset"]
 
 #: PD gains ``(kp, kd)`` per axis ``(p, q, r)`` [N/m, N s/m] per task preset, from
-#: ``python -m baselines.tune_pd`` (README, "Baselines").
+#: ``python -m baselines.tune_pd`` (docs/baselines.md).
 PD_GAINS = {
     "nominal": ((5.62e5, 5.62e5, 2.37e5), (2.74e6, 2.74e6, 1.78e6)),
     "random": ((3.65e5, 3.65e5, 1.0e5), (1.33e6, 1.33e6, 4.22e5)),

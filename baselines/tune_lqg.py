@@ -4,7 +4,7 @@ The LQG controller (:mod:`baselines.lqg`) takes its model and cost from the env;
 to choose are the knobs of :class:`baselines.lqg.LQGDesign`: the effort scale of the design
 on the transverse axes and on heave (against saturating the actuators: LQR knows no limits),
 and the filter's process noise (the unmodelled force on the vessel and distributed load). The
-presets :data:`baselines.lqg.LQG_PRESETS` are this search's results (README, "Baselines").
+presets :data:`baselines.lqg.LQG_PRESETS` are this search's results (docs/baselines.md).
 
 Score: the env's episode cost, averaged over the training episodes: one episode of
 ``RiserVessel3D-v1`` (deterministic) or ``RiserVessel3DRandom-v1`` seeded ``--seeds`` (default

@@ -3,7 +3,7 @@
 Tunes the per-axis gains ``kp, kd`` of :class:`baselines.classical.PDController` (``--law pd``)
 or of the PD term of :class:`baselines.adaptive_pd.AdaptivePDController` (``--law adaptive_pd``)
 on a registered task (``--env``), prints every stage and the chosen gains; the presets
-``PD_GAINS`` and ``ADAPTIVE_PD_GAINS`` are its results (README, "Baselines").
+``PD_GAINS`` and ``ADAPTIVE_PD_GAINS`` are its results (docs/baselines.md).
 
 Score: the env's primary score, the episode's total cost ``-sum(reward)`` (lower is better),
 averaged over the training episodes: one episode of ``RiserVessel3D-v1`` (deterministic), or

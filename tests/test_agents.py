@@ -7,9 +7,8 @@ import json
 import numpy as np
 import pytest
 
-import evaluate
-import train
 from agents.checkpoints import find_checkpoints
+from agents.cli import evaluate, train
 from agents.factory import ALGORITHM_CLASSES, make_vec_env
 from agents.residual import ResidualVecEnv
 
@@ -56,7 +55,7 @@ def test_residual_with_zero_correction_reproduces_the_base_law(alpha, base):
 
 
 def test_train_offers_every_baseline_as_a_residual_base():
-    import train
+    from agents.cli import train
     from agents.factory import POLICY_NAMES
 
     assert sorted(train.BASE_NAMES) == sorted(POLICY_NAMES)
@@ -210,6 +209,29 @@ def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     rows = (out / "episodes.csv").read_text().strip().splitlines()
     assert len(rows) == 1 + 5 * 2
     assert (out / "scores.png").stat().st_size > 0 and (out / "traces.png").stat().st_size > 0
+
+
+def test_evaluate_takes_a_model_zip_with_its_run_beside_it(tmp_path, capsys):
+    run = _train(tmp_path, "ppo", "--normalize")
+    out = tmp_path / "eval"
+    common = ["--episodes", "2", "--seed", "1000", "--env-kwargs", json.dumps(SHORT), "--no-plots"]
+    evaluate.main(["--policies", str(run / "final_model.zip"), str(run / "best_model.zip"), str(run), *common,
+                   "--out", str(out)])  # fmt: skip
+    summary = json.loads((out / "summary.json").read_text())["policies"]
+    assert set(summary) == {f"{run.name}/final_model", f"{run.name}/best_model", run.name, "adaptive"}
+    assert summary[f"{run.name}/best_model"]["score"] == summary[run.name]["score"]  # a run directory: its best
+    assert np.isfinite(summary[f"{run.name}/final_model"]["score"]["mean"])
+    (run / "vecnormalize.pkl").unlink()
+    loose = tmp_path / "loose"
+    loose.mkdir()
+    (loose / "model.zip").write_bytes((run / "final_model.zip").read_bytes())
+    for policy, message in ((run / "final_model.zip", "its statistics vecnormalize.pkl must be beside it"),
+                            (loose / "model.zip", "needs the config.json of its run beside it"),
+                            (tmp_path / "nosuch.zip", "no model zip")):  # fmt: skip
+        with pytest.raises(SystemExit):
+            evaluate.main(["--policies", str(policy), *common, "--out", str(tmp_path / "eval2")])
+        assert message in capsys.readouterr().err
+    assert not (tmp_path / "eval2").exists()
 
 
 @pytest.mark.parametrize(

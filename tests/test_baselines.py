@@ -346,7 +346,7 @@ def _episode_scores(policy_class, env_id: str, seeds: range) -> np.ndarray:
 def test_baselines_rank_on_the_nominal_task():
     # the env's episode score on the paper's case, lower is better: tuned PD < adaptive law
     # < no control, and PD on the adaptive law beats the adaptive law. It does not beat PD
-    # alone (README, "Baselines"): the adaptive law's own velocity gain 2 kappa = 4e6 N s/m on
+    # alone (docs/baselines.md): the adaptive law's own velocity gain 2 kappa = 4e6 N s/m on
     # p, q is above the tuned PD's 2.7e6, and a PD term can only add to it.
     scores = {
         policy_class: float(_episode_scores(policy_class, "RiserVessel3D-v1", range(1))[0])

@@ -19,10 +19,9 @@ from pathlib import Path
 import pytest
 import torch
 
-import evaluate
-import train
 from agents import checkpoints
 from agents.checkpoints import RunLocked, newest_complete, run_lock, verify, write_checkpoint
+from agents.cli import evaluate, train
 
 ROOT = Path(__file__).resolve().parents[1]
 #: PPO on the random task with everything that carries state across a resume: observation and
@@ -246,7 +245,8 @@ def test_an_impossible_out_is_a_one_line_error(tmp_path, capsys):
 def test_evaluate_refuses_a_corrupt_model_first_and_keeps_what_it_scored(uninterrupted, tmp_path, capsys):
     corrupt = tmp_path / "corrupt"
     corrupt.mkdir()
-    (corrupt / "config.json").write_text((uninterrupted / "config.json").read_text())
+    for name in ("config.json", "vecnormalize.pkl"):
+        (corrupt / name).write_bytes((uninterrupted / name).read_bytes())
     whole = (uninterrupted / "final_model.zip").read_bytes()
     (corrupt / "final_model.zip").write_bytes(whole[: len(whole) // 2])  # cut short
     out = tmp_path / "eval"

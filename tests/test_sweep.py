@@ -15,9 +15,9 @@ import pytest
 pytest.importorskip("ray")
 pytest.importorskip("yaml")
 
-import train  # noqa: E402
 from agents import sweep  # noqa: E402
 from agents.checkpoints import find_checkpoints  # noqa: E402
+from agents.cli import train  # noqa: E402
 
 SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"
 

@@ -103,7 +103,7 @@ class TaskConfig:
         effort_weight: ``w_u`` on ``|action|^2``.
         rate_weight: ``w_du`` on ``|action - previous action|^2`` (none on an episode's first
             step, which has no previous command). The defaults make the paper's adaptive law
-            beat zero control and charge the sgn law's chattering (README, "Environments").
+            beat zero control and charge the sgn law's chattering (docs/environments.md).
         displacement_limit: an episode terminates when any node is further than this [m] from
             rest in any direction; the terminating step, and every step left to the time limit,
             costs ``displacement_weight * displacement_limit^2`` (module docstring).

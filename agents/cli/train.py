@@ -1,0 +1,573 @@
+"""Train an SB3 agent on a riser task, with checkpoints, resume and periodic evaluation
+against the paper's adaptive law.
+
+    python train.py --algo sac --env RiserVessel3D-v1 --residual --timesteps 200000 --seed 0 \
+        --n-envs 8 --out runs/sac-residual
+    python train.py --resume runs/sac-residual        # continue an interrupted run
+
+The run directory holds ``config.json`` (every setting, the resolved hyperparameters and the
+package versions: enough to repeat the run), ``checkpoints/`` (every ``--checkpoint-freq``
+steps: the model, the replay buffer, the env stack's and the random generators' states,
+complete or set aside, see :mod:`agents.checkpoints`), ``best_model.zip`` (best periodic
+evaluation), ``final_model.zip``, ``evaluations.json``, ``summary.json`` (written last: the run
+is finished) and TensorBoard logs in ``tb/``.
+
+Faults: every file is written atomically; one process at a time holds a run directory (a
+``.lock`` file; a stale one, whose process is gone, is taken over); SIGINT or SIGTERM saves a
+checkpoint at the next rollout start and exits (status 130 / 143); ``--resume`` continues from
+the newest complete checkpoint and repeats the uninterrupted run exactly (same final model),
+says so and exits 0 for a finished run, and refuses flags that contradict the run's settings.
+Every setting is checked, and the env and model are built, before any file is written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+#: Baselines a residual agent can correct (``agents.factory.POLICY_NAMES``; kept here so that
+#: ``--help`` needs no heavy import).
+BASE_NAMES = ["adaptive", "adaptive_pd", "pd", "sgn", "zero", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
+
+DEFAULT_EVAL_SEED = 10_000  # evaluation seeds seed..seed+k never overlap training seeds (< 10_000)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from agents.config import ALGORITHMS
+
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--algo", default="ppo", choices=sorted(ALGORITHMS), help="SB3 algorithm (default: ppo)")
+    parser.add_argument("--env", default="RiserVessel3D-v1", help="registered task id (default: RiserVessel3D-v1)")
+    parser.add_argument(
+        "--residual",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="learn a correction on top of the adaptive law (default: on)",
+    )
+    parser.add_argument(
+        "--alpha",
+        type=float,
+        default=None,
+        help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
+    )
+    parser.add_argument("--base", default="adaptive", choices=BASE_NAMES,
+                        help="the baseline the residual corrects (default: adaptive, the paper's law)")  # fmt: skip
+    parser.add_argument("--smoothing", type=float, default=0.0,
+                        help="low-pass factor in [0, 1) of the residual correction (default: 0, none)")  # fmt: skip
+    parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
+                        help="running normalisation of the agent's observations (default: off)")  # fmt: skip
+    parser.add_argument("--normalize-reward", action=argparse.BooleanOptionalAction, default=False,
+                        help="scale the reward by a running estimate of the return's std while training "
+                             "(VecNormalize); evaluation always scores the raw reward (default: off)")  # fmt: skip
+    parser.add_argument("--zero-init", action=argparse.BooleanOptionalAction, default=None,
+                        help="zero the action head, so that the untrained agent's action is 0: the base law for a "
+                             "residual agent, zero control (which never crashes) from scratch "
+                             "(default: on for residual agents, off from scratch)")  # fmt: skip
+    parser.add_argument("--action-repeat", type=int, default=1,
+                        help="control periods (0.1 s each) an action is held for by the agent while training; "
+                             "the score stays the 0.1 s task's (default: 1)")  # fmt: skip
+    parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
+    parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
+    parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
+    parser.add_argument("--n-envs", type=int, default=8, help="parallel envs in the batch (default: 8)")
+    parser.add_argument("--out", default=None, help="run directory (default: runs/<algo>[-residual]-<env>-s<seed>)")
+    parser.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue the run in RUN_DIR")
+    parser.add_argument("--eval-freq", type=int, default=5_000, help="env steps between evaluations (default: 5000)")
+    parser.add_argument("--eval-episodes", type=int, default=4, help="episodes per evaluation (default: 4)")
+    parser.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="first evaluation seed")
+    parser.add_argument("--checkpoint-freq", type=int, default=10_000, help="env steps between checkpoints")
+    parser.add_argument(
+        "--hp",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override hyperparameters of agents/config.py, e.g. --hp learning_rate=1e-3",
+    )
+    parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
+    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    parser.add_argument("--force", action="store_true",
+                        help="start over in a run directory that holds a run: its run files (config, "
+                             "checkpoints, evaluations, models, logs) are deleted first")  # fmt: skip
+    return parser
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    return build_parser().parse_args(argv)
+
+
+def _fail(message: str) -> None:
+    print(f"train.py: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def validate(args: argparse.Namespace) -> dict:
+    """Check every setting before any work starts; return the run's config dict."""
+    from agents.config import RESIDUAL_ALPHA, check_hyperparameters, default_hyperparameters, parse_overrides
+    from agents.factory import check_env_id
+
+    try:
+        check_env_id(args.env)
+        overrides = parse_overrides(args.algo, args.hp)
+        env_kwargs = json.loads(args.env_kwargs)
+    except ValueError as error:  # json.JSONDecodeError is a ValueError
+        _fail(str(error))
+    if not isinstance(env_kwargs, dict):
+        _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    try:  # the task's own checks of its keyword arguments (cheap: no step is taken)
+        from riser_gym.envs.sb3 import make_sb3_vec_env
+
+        make_sb3_vec_env(args.env, 1, **env_kwargs).close()
+    except (ValueError, TypeError) as error:
+        _fail(f"--env-kwargs: {error}")
+    if args.alpha is None:
+        args.alpha = RESIDUAL_ALPHA[args.algo]
+    checks = [
+        (args.timesteps >= 1, f"--timesteps must be >= 1, got {args.timesteps}"),
+        (args.n_envs >= 1, f"--n-envs must be >= 1, got {args.n_envs}"),
+        (0 <= args.seed < DEFAULT_EVAL_SEED, f"--seed must be in [0, {DEFAULT_EVAL_SEED}), got {args.seed}"),
+        (0.0 <= args.alpha <= 1.0, f"--alpha must be in [0, 1], got {args.alpha}"),
+        (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
+        (args.history >= 1, f"--history must be >= 1, got {args.history}"),
+        (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
+        (args.action_repeat == 1 or not args.residual,
+         "--action-repeat needs --no-residual (a residual's base law acts every period)"),
+        (args.eval_freq >= 1 and args.checkpoint_freq >= 1, "--eval-freq and --checkpoint-freq must be >= 1"),
+        (args.eval_episodes >= 1, f"--eval-episodes must be >= 1, got {args.eval_episodes}"),
+    ]
+    for ok, message in checks:
+        if not ok:
+            _fail(message)
+    hyperparameters = default_hyperparameters(args.algo, args.env)
+    hyperparameters.update(overrides)
+    try:
+        check_hyperparameters(args.algo, hyperparameters)
+    except ValueError as error:
+        _fail(str(error))
+    out = args.out or f"runs/{args.algo}{'-residual' if args.residual else ''}-{args.env}-s{args.seed}"
+    if Path(out).exists() and not Path(out).is_dir():
+        _fail(f"--out {out} is a file, not a directory")
+    if (Path(out) / "config.json").exists() and not args.force:
+        _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
+    return {
+        "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
+        "history": args.history, "normalize": args.normalize, "normalize_reward": args.normalize_reward,
+        "action_repeat": args.action_repeat,
+        "zero_init": args.residual if args.zero_init is None else args.zero_init,
+        "smoothing": args.smoothing, "base": args.base,
+        "timesteps": args.timesteps, "seed": args.seed,
+        "n_envs": args.n_envs,
+        "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
+        "eval_seed": args.eval_seed, "checkpoint_freq": args.checkpoint_freq,
+        "hyperparameters": hyperparameters, "env_kwargs": env_kwargs,
+        "progress_bar": not args.no_progress,
+    }  # fmt: skip
+
+
+def versions() -> dict:
+    import gymnasium
+    import stable_baselines3
+    import torch
+
+    import riser_gym
+
+    return {
+        "riser_gym": riser_gym.__version__, "stable_baselines3": stable_baselines3.__version__,
+        "gymnasium": gymnasium.__version__, "torch": torch.__version__, "numpy": np.__version__,
+        "python": sys.version.split()[0],
+    }  # fmt: skip
+
+
+#: What a run directory holds (``train``); ``--force`` deletes these and nothing else, so that a
+#: new run never inherits an old run's evaluations, best model or checkpoints.
+RUN_FILES = ("config.json", "evaluations.json", "summary.json", "best_model.zip", "final_model.zip",
+             "best_vecnormalize.pkl", "vecnormalize.pkl")  # fmt: skip
+RUN_DIRS = ("checkpoints", "tb")
+
+
+def clear_run(run_dir: Path) -> None:
+    """Delete a previous run's files from ``run_dir`` (only those :data:`RUN_FILES`, :data:`RUN_DIRS`)."""
+    import shutil
+
+    for name in RUN_FILES:
+        (run_dir / name).unlink(missing_ok=True)
+    for name in RUN_DIRS:
+        if (run_dir / name).is_dir():
+            shutil.rmtree(run_dir / name)
+
+
+def is_finished(run_dir: Path, config: dict) -> bool:
+    """The run trained its whole budget: ``summary.json`` (written last) says so."""
+    try:
+        summary = json.loads((run_dir / "summary.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return (run_dir / "final_model.zip").is_file() and summary.get("timesteps", -1) >= config["timesteps"] - (
+        config["n_envs"] - 1
+    )
+
+
+class StopRequest:
+    """SIGINT/SIGTERM while training: the first asks for a checkpoint at the next clean point
+    (the start of a rollout) and a clean exit; a second exits at once."""
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+        self._previous: dict = {}
+
+    def __enter__(self):
+        import threading
+
+        if threading.current_thread() is threading.main_thread():  # signals reach the main thread only
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                self._previous[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
+
+    def _handle(self, signum, frame) -> None:
+        if self.signum is not None:
+            print(f"\n{signal.Signals(signum).name} again: exiting without a checkpoint", file=sys.stderr, flush=True)
+            raise SystemExit(128 + signum)
+        self.signum = signum
+        print(f"\n{signal.Signals(signum).name}: saving a checkpoint at the next rollout start, then exiting "
+              "(send it again to exit at once)", file=sys.stderr, flush=True)  # fmt: skip
+
+
+def _random_state(model) -> dict:
+    import random
+
+    import torch
+
+    # SB3 draws from the global generators (minibatch order, replay sampling, action noise)
+    state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate()}  # noqa: NPY002
+    if getattr(model.action_space, "_np_random", None) is not None:
+        state["action_space"] = model.action_space.np_random.bit_generator.state
+    return state
+
+
+def _set_random_state(model, state: dict) -> None:
+    import random
+
+    import torch
+
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(state["numpy"])  # noqa: NPY002
+    random.setstate(state["random"])
+    if "action_space" in state:
+        model.action_space.np_random.bit_generator.state = state["action_space"]
+
+
+def _atomic_model_save(model, path: Path) -> None:
+    from agents.checkpoints import atomic_write
+
+    atomic_write(path, lambda temporary: model.save(temporary, exclude=["train"]))
+
+
+def make_callback(config: dict, run_dir: Path, history: list[dict], stop: StopRequest):
+    """One callback for the run: evaluations on the grid ``eval_freq, 2 eval_freq, ...`` (and
+    at the end), checkpoints, the exact budget and a clean stop on a signal.
+
+    Checkpoints are taken at the start of a rollout, the one point where nothing is in flight:
+    the model has just been updated and the random generators are those the next rollout
+    starts from (kept from just after the update, before SB3 resamples gSDE's noise), so a run
+    resumed from it repeats the uninterrupted run exactly."""
+    import pickle
+
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize
+
+    from agents import checkpoints
+    from agents.evaluation import run_episodes
+    from agents.factory import POLICY_NAMES, ActionRepeatPolicy, make_vec_env
+
+    class RunCallback(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.history = list(history)
+            self.best = min((h["score"] for h in self.history), default=np.inf)
+            self.baseline_score = self.history[-1]["adaptive_score"] if self.history else None
+            self.stopped = False
+            self.last_checkpoint: int | None = None
+            self.rng_snapshot: dict | None = None
+
+        def _on_training_start(self) -> None:
+            done = self.num_timesteps
+            self.next_eval = (done // config["eval_freq"] + 1) * config["eval_freq"]
+            self.next_checkpoint = (done // config["checkpoint_freq"] + 1) * config["checkpoint_freq"]
+            self.rng_snapshot = _random_state(self.model)
+            learn_step = self.model.train
+
+            def train_then_snapshot(*args, **kwargs):
+                learn_step(*args, **kwargs)
+                self.rng_snapshot = _random_state(self.model)
+
+            self.model.train = train_then_snapshot  # an instance attribute; kept out of every save
+
+        def _on_rollout_end(self) -> None:
+            self.rng_snapshot = _random_state(self.model)  # off-policy agents before learning_starts
+
+        def _on_rollout_start(self) -> None:
+            if self.num_timesteps >= self.next_checkpoint or stop.signum is not None:
+                self.next_checkpoint = (self.num_timesteps // config["checkpoint_freq"] + 1) * config["checkpoint_freq"]
+                self.checkpoint()
+            if stop.signum is not None:
+                self.stopped = True
+
+        def checkpoint(self) -> None:
+            from agents.checkpoints import env_state
+
+            model = self.model
+            parts = {
+                "model.zip": lambda path: model.save(path, exclude=["train"]),
+                "env.pkl": lambda path: path.write_bytes(pickle.dumps(env_state(model.get_env()))),
+                "random.pkl": lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
+                "evaluations.json": lambda path: path.write_text(json.dumps(self.history, indent=1)),
+            }
+            if config["algo"] in ("sac", "td3"):
+                parts["replay_buffer.pkl"] = model.save_replay_buffer
+            written = checkpoints.write_checkpoint(run_dir / "checkpoints", self.num_timesteps, parts)
+            self.last_checkpoint = written.steps
+
+        def _evaluate(self) -> None:
+            k = config["eval_episodes"]
+            kwargs = dict(env_kwargs=config["env_kwargs"])
+            if self.baseline_score is None:
+                venv = make_vec_env(config["env"], k, **kwargs)
+                metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, config["eval_seed"])
+                self.baseline_score = float(np.mean(metrics["score"]))
+            venv = make_vec_env(config["env"], k, residual=config["residual"], alpha=config["alpha"],
+                                history=config["history"], normalize=config["normalize"],
+                                smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
+                                **kwargs)  # fmt: skip
+            training_norm = self.model.get_vec_normalize_env()
+            if training_norm is not None and config["normalize"]:  # evaluate with the statistics learnt so far
+                eval_norm = unwrap_vec_normalize(venv)
+                eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
+                eval_norm.training = False
+            repeat = config.get("action_repeat", 1)
+            policy = ActionRepeatPolicy(self.model, repeat) if repeat > 1 else self.model
+            metrics, _ = run_episodes(policy, venv, config["eval_seed"])
+            score = float(np.mean(metrics["score"]))
+            relative = score / self.baseline_score
+            self.logger.record("eval/score", score)
+            self.logger.record("eval/adaptive_score", self.baseline_score)
+            self.logger.record("eval/score_relative_to_adaptive", relative)
+            self.history.append({"timesteps": int(self.num_timesteps), "score": score,
+                                 "adaptive_score": self.baseline_score, "relative": relative})  # fmt: skip
+            if score < self.best:
+                self.best = score
+                if training_norm is not None:
+                    checkpoints.atomic_write(run_dir / "best_vecnormalize.pkl", training_norm.save)
+                _atomic_model_save(self.model, run_dir / "best_model.zip")
+            checkpoints.atomic_write_text(run_dir / "evaluations.json", json.dumps(self.history, indent=1))
+
+        def _on_step(self) -> bool:
+            if self.stopped:
+                return False
+            # the last evaluation waits for the end of training, so that it scores the final model
+            # (after PPO's last update, which follows the rollout's last step)
+            if self.num_timesteps >= self.next_eval and self.num_timesteps < config["timesteps"]:
+                self.next_eval = (self.num_timesteps // config["eval_freq"] + 1) * config["eval_freq"]
+                self._evaluate()
+            # the budget is exact: an on-policy rollout that would run past it is cut short (and
+            # not learnt from); SB3 would otherwise finish it and overshoot by up to n_steps * n_envs
+            rollout_step, rollout_steps = self.locals.get("n_steps"), self.locals.get("n_rollout_steps")
+            if self.num_timesteps >= config["timesteps"] and rollout_step is not None and rollout_steps is not None:
+                return rollout_step + 1 >= rollout_steps
+            return True
+
+        def _on_training_end(self) -> None:
+            if self.stopped:
+                return
+            if not self.history or self.history[-1]["timesteps"] != self.num_timesteps:
+                self._evaluate()
+
+    return RunCallback()
+
+
+def build(config: dict):
+    """The run's training env stack and a fresh model (nothing written yet): every setting
+    that SB3 or the env refuses fails here, before the run directory is touched."""
+    from agents.factory import make_model, make_vec_env
+
+    venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
+                        alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
+                        normalize_reward=config.get("normalize_reward", False),
+                        action_repeat=config.get("action_repeat", 1), monitor=True,
+                        gamma=config["hyperparameters"].get("gamma", 0.99),
+                        smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"))  # fmt: skip
+    zero_init = config.get("zero_init", config["residual"])
+    model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(Path(config["out"]) / "tb"),
+                       zero_init=zero_init)  # fmt: skip
+    venv.seed(config["seed"])
+    return venv, model
+
+
+def _restore(config: dict, run_dir: Path, checkpoint, venv):
+    import pickle
+
+    from agents.checkpoints import set_env_state
+    from agents.factory import ALGORITHM_CLASSES
+
+    model = ALGORITHM_CLASSES[config["algo"]].load(checkpoint.part("model.zip"), env=venv, device="cpu",
+                                                   tensorboard_log=str(run_dir / "tb"), force_reset=False)  # fmt: skip
+    if checkpoint.has("replay_buffer.pkl"):
+        model.load_replay_buffer(checkpoint.part("replay_buffer.pkl"))
+    set_env_state(venv, pickle.loads(checkpoint.part("env.pkl").read_bytes()))
+    _set_random_state(model, pickle.loads(checkpoint.part("random.pkl").read_bytes()))
+    return model, json.loads(checkpoint.part("evaluations.json").read_text())
+
+
+def train(config: dict, resume: bool = False, force: bool = False, built: tuple | None = None) -> Path:
+    """Train (or, with ``resume``, continue) the run ``config`` describes in ``config["out"]``.
+
+    The env and the model are built before any file is written; the run directory is held
+    exclusively (:func:`agents.checkpoints.run_lock`) while training. A resumed run starts from
+    its newest complete checkpoint (newer incomplete ones are set aside in
+    ``checkpoints/broken/``) and repeats the uninterrupted run exactly; a finished run is left
+    as it is."""
+    from stable_baselines3.common.vec_env import unwrap_vec_normalize
+
+    from agents import checkpoints
+
+    run_dir = Path(config["out"])
+    venv, model = built if built is not None else build(config)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    with checkpoints.run_lock(run_dir):
+        history: list[dict] = []
+        if not resume:
+            if (run_dir / "config.json").exists():
+                if not force:
+                    raise RunExists(f"{run_dir} already holds a run: use --resume {run_dir} to continue it, "
+                                    "or --force to overwrite")  # fmt: skip
+                clear_run(run_dir)
+            config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
+            checkpoints.atomic_write_text(run_dir / "config.json", json.dumps(config, indent=1))
+        elif is_finished(run_dir, config):
+            summary = json.loads((run_dir / "summary.json").read_text())
+            print(f"{run_dir} finished training ({summary['timesteps']} steps): nothing to do")
+            return run_dir
+        else:
+            checkpoint, incomplete = checkpoints.newest_complete(run_dir / "checkpoints")
+            for path, reason in incomplete:
+                print(f"setting aside {path.name}: {reason}")
+            checkpoints.set_aside([path for path, _ in incomplete])
+            old = sorted((run_dir / "checkpoints").glob("rl_model_*_steps.zip")) if checkpoint is None else []
+            if old:
+                raise RunExists(f"{run_dir} has only checkpoints of an earlier train.py ({old[-1].name}), which "
+                                "cannot be resumed exactly: start over with --force")  # fmt: skip
+            if checkpoint is None:
+                print(f"no complete checkpoint in {run_dir}: starting from scratch")
+            else:
+                model, history = _restore(config, run_dir, checkpoint, venv)
+                print(f"resuming {run_dir} from step {model.num_timesteps} ({checkpoint.path.name})")
+        norm = unwrap_vec_normalize(venv)
+        if norm is not None:
+            norm.training = True  # statistics keep updating while training, also after a resume
+        remaining = config["timesteps"] - model.num_timesteps
+        start = time.perf_counter()
+        with StopRequest() as stop:
+            callback = make_callback(config, run_dir, history, stop)
+            model.learn(total_timesteps=remaining, callback=callback, reset_num_timesteps=model.num_timesteps == 0,
+                        progress_bar=config["progress_bar"], tb_log_name="run")  # fmt: skip
+        if callback.stopped:
+            print(f"stopped: checkpoint of step {callback.last_checkpoint} saved; continue with "
+                  f"python train.py --resume {run_dir}", file=sys.stderr)  # fmt: skip
+            raise SystemExit(128 + stop.signum)
+        del model.train  # the callback's wrapper (an instance attribute)
+        _atomic_model_save(model, run_dir / "final_model.zip")
+        if norm is not None:
+            checkpoints.atomic_write(run_dir / "vecnormalize.pkl", norm.save)
+        wall = time.perf_counter() - start
+        summary = {"timesteps": int(model.num_timesteps), "budget": config["timesteps"], "wall_s_this_session": wall}
+        if callback.history:
+            summary["last_evaluation"] = callback.history[-1]
+        checkpoints.atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=1))
+    print(f"trained {model.num_timesteps} steps in {wall:.0f} s -> {run_dir}")
+    if "last_evaluation" in summary:
+        ev = summary["last_evaluation"]
+        print(f"last evaluation: score {ev['score']:.4g} (adaptive law {ev['adaptive_score']:.4g}, "
+              f"ratio {ev['relative']:.3f})")  # fmt: skip
+    return run_dir
+
+
+class RunExists(RuntimeError):
+    """The run directory holds a run that this command may not overwrite or resume."""
+
+
+def explicit_flags(argv: list[str] | None) -> dict:
+    """The flags given on the command line (not their defaults), as ``{dest: value}``."""
+    parser = build_parser()
+    for action in parser._actions:
+        action.default = argparse.SUPPRESS
+    return vars(parser.parse_args(argv))
+
+
+def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
+    """The stored config of the run in ``--resume``; a flag that contradicts it is refused
+    (a resumed run keeps every setting it started with)."""
+    from agents.config import parse_overrides
+    from agents.factory import read_run_config
+
+    config = read_run_config(args.resume)
+    conflicts = []
+    for dest, value in explicit_flags(argv).items():
+        flag = "--" + dest.replace("_", "-")
+        if dest in ("resume", "no_progress"):
+            continue
+        if dest == "force":
+            conflicts.append("--force (a resumed run is continued; to start over, drop --resume)")
+        elif dest == "out":
+            if Path(value).resolve() != Path(args.resume).resolve():
+                conflicts.append(f"--out {value} (the run is {args.resume})")
+        elif dest == "hp":
+            for key, given in parse_overrides(config["algo"], value).items():
+                if config["hyperparameters"].get(key) != given:
+                    conflicts.append(f"--hp {key}={given} (the run has {config['hyperparameters'].get(key)})")
+        elif dest == "env_kwargs":
+            if json.loads(value) != config["env_kwargs"]:
+                conflicts.append(f"--env-kwargs {value} (the run has {json.dumps(config['env_kwargs'])})")
+        elif dest in config and config[dest] != value:
+            conflicts.append(f"{flag} {value} (the run has {config[dest]})")
+    if conflicts:
+        raise ValueError(f"--resume {args.resume} keeps the run's settings (its config.json); these flags "
+                         f"contradict them: {'; '.join(conflicts)}")  # fmt: skip
+    config["out"] = args.resume
+    config["progress_bar"] = not args.no_progress
+    return config
+
+
+def main(argv: list[str] | None = None) -> None:
+    from agents.checkpoints import RunLocked
+
+    args = parse_args(argv)
+    if args.resume is not None:
+        try:
+            config = resume_config(args, argv)
+        except ValueError as error:
+            _fail(str(error))
+    else:
+        config = validate(args)
+    try:
+        built = build(config)
+    except (ValueError, TypeError) as error:  # a setting that SB3 or the env refuses
+        _fail(f"invalid setting: {error}")
+    try:
+        train(config, resume=args.resume is not None, force=args.force, built=built)
+    except (RunLocked, RunExists) as error:
+        _fail(str(error))
+    except OSError as error:  # a read-only or full disk, a path that is a file, ...
+        _fail(f"cannot write the run directory {config['out']}: {error}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,169 @@
+"""Regenerate the docs' generated blocks from the code, as Gymnasium generates its env pages:
+
+    python docs/generate.py            # rewrite the blocks in place
+    python docs/generate.py --check    # exit 1 if a block is out of date (tests/test_docs.py)
+
+A block sits between ``<!-- generated:NAME -->`` and ``<!-- /generated:NAME -->``; everything
+outside the markers is written by hand. The blocks: the registered task ids, the env's
+docstring, the task's keyword arguments with their defaults (read from the ``TaskConfig``
+dataclass), ``train.py``'s flags with their defaults (read from its parser) and every
+algorithm's hyperparameters (read from the dataclasses of ``agents/config.py``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import inspect
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _rst_to_md(text: str) -> str:
+    """The docstrings' reST inline markup as Markdown."""
+    text = re.sub(r":(?:class|func|attr|data|mod|meth):`~?([^`]+)`", r"`\1`", text)
+    return text.replace("``", "`")
+
+
+def env_ids() -> str:
+    import gymnasium as gym
+
+    import riser_gym
+
+    lines = ["| id | `max_episode_steps` | registered kwargs |", "|---|---|---|"]
+    for env_id in riser_gym.ENV_IDS:
+        spec = gym.spec(env_id)
+        kwargs = ", ".join(f"`{k}={v!r}`" for k, v in spec.kwargs.items()) or "(none: the defaults below)"
+        lines.append(f"| `{env_id}` | {spec.max_episode_steps} | {kwargs} |")
+    return "\n".join(lines)
+
+
+def env_docstring() -> str:
+    from riser_gym.envs.riser_env import RiserVesselEnv
+
+    text = _rst_to_md(inspect.getdoc(RiserVesselEnv))
+    return re.sub(r"^## ", "### ", text, flags=re.MULTILINE)
+
+
+def _args_section(doc: str) -> dict[str, str]:
+    """``{name: description}`` from a Google-style ``Args:`` section."""
+    section = doc.split("Args:", 1)[1] if "Args:" in doc else ""
+    found: dict[str, str] = {}
+    name = None
+    for line in section.splitlines():
+        match = re.match(r"^\s{4}(\w+):\s*(.*)$", line)
+        if match:
+            name = match.group(1)
+            found[name] = match.group(2)
+        elif name and line.startswith(" " * 8):
+            found[name] += " " + line.strip()
+        elif line.strip() and not line.startswith(" "):
+            break
+    return found
+
+
+def _default(field: dataclasses.Field):
+    if field.default is not dataclasses.MISSING:
+        return field.default
+    if field.default_factory is not dataclasses.MISSING:
+        return field.default_factory()
+    return None
+
+
+def _value(value) -> str:
+    if dataclasses.is_dataclass(value):
+        return f"`{type(value).__name__}()`"
+    return f"`{value!r}`"
+
+
+def task_kwargs() -> str:
+    from riser_gym.envs.task import TaskConfig
+
+    described = _args_section(inspect.getdoc(TaskConfig))
+    lines = ["| kwarg | default | meaning |", "|---|---|---|"]
+    for field in dataclasses.fields(TaskConfig):
+        if not field.init:
+            continue
+        meaning = _rst_to_md(described.get(field.name, "")).replace("|", "\\|")
+        lines.append(f"| `{field.name}` | {_value(_default(field))} | {meaning} |")
+    return "\n".join(lines)
+
+
+def train_flags() -> str:
+    from agents.cli.train import build_parser
+
+    lines = ["| flag | default | meaning |", "|---|---|---|"]
+    for action in build_parser()._actions:
+        if not action.option_strings or action.dest == "help":
+            continue
+        flags = " / ".join(f"`{flag}`" for flag in action.option_strings)
+        default = "" if action.default in (None, argparse.SUPPRESS) else f"`{action.default!r}`"
+        meaning = (action.help or "").replace("|", "\\|")
+        lines.append(f"| {flags} | {default} | {meaning} |")
+    return "\n".join(lines)
+
+
+def hyperparameters() -> str:
+    from agents.config import ALGORITHMS, RESIDUAL_ALPHA, TASK_OVERRIDES
+
+    names = sorted({f.name for cls in ALGORITHMS.values() for f in dataclasses.fields(cls)})
+    algos = list(ALGORITHMS)
+    lines = ["| field | " + " | ".join(a.upper() for a in algos) + " |", "|---|" + "---|" * len(algos)]
+    for name in names:
+        cells = []
+        for algo in algos:
+            fields = {f.name: f for f in dataclasses.fields(ALGORITHMS[algo])}
+            cells.append(_value(_default(fields[name])) if name in fields else "-")
+        lines.append(f"| `{name}` | " + " | ".join(cells) + " |")
+    lines.append("| residual `--alpha` | " + " | ".join(f"`{RESIDUAL_ALPHA[a]!r}`" for a in algos) + " |")
+    lines.append("")
+    for env_id, per_algo in TASK_OVERRIDES.items():
+        for algo, values in per_algo.items():
+            changes = ", ".join(f"`{k}={v!r}`" for k, v in values.items())
+            lines.append(f"Per-task change (`TASK_OVERRIDES`): on `{env_id}`, {algo.upper()} uses {changes}.")
+    return "\n".join(lines).rstrip()
+
+
+BLOCKS = {
+    "docs/environments.md": {"env-ids": env_ids, "env-docstring": env_docstring, "task-kwargs": task_kwargs},
+    "docs/training.md": {"train-flags": train_flags, "hyperparameters": hyperparameters},
+}
+
+
+def render(text: str, blocks: dict) -> str:
+    for name, make in blocks.items():
+        start, end = f"<!-- generated:{name} -->", f"<!-- /generated:{name} -->"
+        if start not in text or end not in text:
+            raise ValueError(f"the markers of block {name!r} are missing")
+        head, rest = text.split(start, 1)
+        _, tail = rest.split(end, 1)
+        text = f"{head}{start}\n{make()}\n{end}{tail}"
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--check", action="store_true", help="report out-of-date blocks, change nothing")
+    args = parser.parse_args(argv)
+    sys.path.insert(0, str(ROOT))
+    stale = []
+    for relative, blocks in BLOCKS.items():
+        path = ROOT / relative
+        text = path.read_text()
+        fresh = render(text, blocks)
+        if fresh != text:
+            stale.append(relative)
+            if not args.check:
+                path.write_text(fresh)
+    if args.check and stale:
+        print(f"out of date: {', '.join(stale)} (run python docs/generate.py)", file=sys.stderr)
+        return 1
+    print(("stale: " if args.check else "updated: ") + (", ".join(stale) or "none"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,70 @@
+"""The project as users install it: a non-editable install (a built wheel's files, nothing
+from the checkout) has the console scripts, and ``riser-sweep`` runs the tiny sweep from a
+directory outside the checkout; the env package works without torch or SB3."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_a_non_editable_install_runs_the_tiny_sweep(tmp_path):
+    pytest.importorskip("ray")
+    pytest.importorskip("yaml")
+    source = tmp_path / "source"  # what a source distribution holds; the build writes there, not in the checkout
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
+        shutil.copy(ROOT / name, source / name)
+    for package in ("riser_gym", "baselines", "agents"):
+        shutil.copytree(ROOT / package, source / package, ignore=shutil.ignore_patterns("__pycache__"))
+    target = tmp_path / "site"
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(source)],
+                   check=True, cwd=tmp_path)  # fmt: skip
+    assert (target / "bin" / "riser-train").is_file() and (target / "bin" / "riser-evaluate").is_file()
+    env = dict(os.environ, PYTHONPATH=str(target), OMP_NUM_THREADS="1")
+    where = subprocess.run([sys.executable, "-c", "import agents, riser_gym, baselines; print(agents.__file__, "
+                            "riser_gym.__file__, baselines.__file__)"], cwd=tmp_path, env=env, check=True,
+                           capture_output=True, text=True).stdout.split()  # fmt: skip
+    assert all(path.startswith(str(target)) for path in where), where  # the installed copy, not the checkout
+    spec = tmp_path / "tiny.yaml"
+    shutil.copy(ROOT / "sweeps" / "tiny.yaml", spec)
+    run = subprocess.run([str(target / "bin" / "riser-sweep"), str(spec), "--out", "sweep", "--num-cpus", "2"],
+                         cwd=tmp_path, env=env, capture_output=True, text=True)  # fmt: skip
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    for trial in ("ppo", "sac"):
+        summary = json.loads((tmp_path / "sweep" / trial / "eval" / "summary.json").read_text())
+        assert set(summary["policies"]) == {"zero", "pd", "sgn", "adaptive", trial}
+        assert json.loads((tmp_path / "sweep" / trial / "summary.json").read_text())["timesteps"] == 256
+    help_text = subprocess.run([str(target / "bin" / "riser-train"), "--help"], cwd=tmp_path, env=env,
+                               capture_output=True, text=True, check=True).stdout  # fmt: skip
+    assert "--resume" in help_text
+
+
+def test_the_env_package_and_baselines_need_no_torch_or_sb3():
+    code = (
+        "import sys\n"
+        "for name in ('torch', 'stable_baselines3', 'tensorboard', 'matplotlib'):\n"
+        "    sys.modules[name] = None  # any import of them fails\n"
+        "import gymnasium as gym, numpy as np, riser_gym\n"
+        "from baselines import AdaptiveRobustController, LQGController, PDController\n"
+        "env = gym.make('RiserVessel3DRandom-v1')\n"
+        "obs, _ = env.reset(seed=0)\n"
+        "law = AdaptiveRobustController.from_env(env)\n"
+        "for _ in range(20):\n"
+        "    obs, reward, terminated, truncated, info = env.step(law.predict(obs[None])[0][0])\n"
+        "vec = gym.make_vec('RiserVessel3D-v1', num_envs=3)\n"
+        "vec.reset(seed=0)\n"
+        "vec.step(np.zeros((3, 3), dtype=np.float32))\n"
+        "print('ok', np.isfinite(reward))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert out.stdout.strip() == "ok True"
