@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from agents.reporting import summarize, t_quantile_975  # noqa: F401  (re-exported)
+
 __all__ = ["METRICS", "EpisodeTraces", "run_episodes", "summarize", "t_quantile_975"]
 
 METRICS = (
@@ -37,19 +39,6 @@ METRICS = (
     "diverged",
     "length",
 )
-
-# two-sided 95% Student-t quantiles for 1..30 degrees of freedom
-_T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-         2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-         2.052, 2.048, 2.045, 2.042)  # fmt: skip
-
-
-def t_quantile_975(dof: int) -> float:
-    """The 97.5% quantile of Student's t with ``dof`` degrees of freedom."""
-    if dof < 1:
-        return math.nan
-    return _T975[dof - 1] if dof <= len(_T975) else 1.96 + 2.4 / dof
-
 
 @dataclass
 class EpisodeTraces:
@@ -65,7 +54,7 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
     ``policy`` and return per-episode metrics ``{name: (num_envs,)}`` and env ``trace_env``'s traces.
 
     ``venv`` infos must carry the task's ``force``, ``mean_square_displacement``,
-    ``max_displacement``, ``top_slope`` and ``termination_reason``.
+    ``max_displacement``, ``top_slope`` and ``termination_code``.
     """
     n = venv.num_envs
     venv.seed(seed)
@@ -101,7 +90,7 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
                 trace_top.append(np.asarray(info.get("top_displacement", np.full(3, np.nan)), dtype=float))
                 trace_force.append(force)
             if dones[i]:
-                totals["diverged"][i] = float(bool(info["termination_reason"]))
+                totals["diverged"][i] = float(info["termination_code"] != 0)
                 active[i] = False
         episode_start = dones
     duration = totals["length"] * control_dt
@@ -111,10 +100,3 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
     return totals, traces
 
 
-def summarize(values: np.ndarray) -> dict[str, float]:
-    """Mean and the half-width of its 95% confidence interval (Student t)."""
-    values = np.asarray(values, dtype=float)
-    n = len(values)
-    mean = float(np.mean(values))
-    half = float(t_quantile_975(n - 1) * np.std(values, ddof=1) / math.sqrt(n)) if n > 1 else math.nan
-    return {"mean": mean, "ci95": half, "n": n}

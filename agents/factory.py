@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import gymnasium as gym
 import numpy as np
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
@@ -49,9 +48,9 @@ POLICY_NAMES = {
 
 def check_env_id(env_id: str) -> None:
     """A clear error for an env id that is not a registered riser task."""
-    import riser_gym  # noqa: F401  (registers the ids)
+    import riser_gym
 
-    known = sorted(k for k in gym.registry if k.startswith("RiserVessel"))
+    known = sorted(riser_gym.ENV_IDS)  # the residual ids wrap these; train.py --residual does it here
     if env_id not in known:
         raise ValueError(f"env must be one of {known}, got {env_id!r}")
 

@@ -52,6 +52,8 @@ import sys
 import time
 from pathlib import Path
 
+from agents.reporting import format_percent
+
 __all__ = [
     "SpecError",
     "TrialError",
@@ -508,12 +510,6 @@ def _num(value: float, digits: int = 4) -> str:
     return "" if not isinstance(value, float) or math.isnan(value) else f"{value:.{digits}g}"
 
 
-def _pct(value: float, half: float) -> str:
-    if math.isnan(value):
-        return ""
-    return f"{100 * value:+.1f}%" + ("" if math.isnan(half) else f" ± {100 * half:.1f}%")
-
-
 MD_COLUMNS = ["trial", "status", "attempts", "timesteps", "score", "adaptive", "vs adaptive"]
 
 
@@ -525,7 +521,7 @@ def markdown_row(row: dict) -> str:
         str(row["timesteps"]),
         _num(row["score"]) + (f" ± {_num(row['score_ci95'], 2)}" if _num(row["score_ci95"]) else ""),
         _num(row["adaptive_score"]),
-        _pct(row["relative_score"], row["relative_ci95"]),
+        format_percent(row["relative_score"], row["relative_ci95"]),
     ]
     return "| " + " | ".join(cells) + " |"
 
@@ -537,7 +533,7 @@ def markdown_header() -> str:
 def _aggregate(rows: list[dict], grid_keys: list[str]) -> list[str]:
     """Mean over seeds of each other grid point: the score, and the score relative to the
     adaptive law (mean of the per-seed paired ratios), with a 95% CI across seeds."""
-    from agents.evaluation import summarize
+    from agents.reporting import summarize
 
     keys = [k for k in grid_keys if k != "seed"]
     groups: dict[tuple, list[dict]] = {}
@@ -549,7 +545,7 @@ def _aggregate(rows: list[dict], grid_keys: list[str]) -> list[str]:
         if done:
             score, rel = summarize([r["score"] for r in done]), summarize([r["relative_score"] for r in done])
             score_text = _num(score["mean"]) + (f" ± {_num(score['ci95'], 2)}" if _num(score["ci95"]) else "")
-            rel_text = _pct(rel["mean"], rel["ci95"])
+            rel_text = format_percent(rel["mean"], rel["ci95"])
         else:
             score_text = rel_text = ""
         lines.append("| " + " | ".join([*group, f"{len(done)}/{len(members)}", score_text, rel_text]) + " |")

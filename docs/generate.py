@@ -34,7 +34,7 @@ def env_ids() -> str:
     import riser_gym
 
     lines = ["| id | `max_episode_steps` | registered kwargs |", "|---|---|---|"]
-    for env_id in riser_gym.ENV_IDS:
+    for env_id in [*riser_gym.ENV_IDS, *riser_gym.RESIDUAL_ENV_IDS]:
         spec = gym.spec(env_id)
         kwargs = ", ".join(f"`{k}={v!r}`" for k, v in spec.kwargs.items()) or "(none: the defaults below)"
         lines.append(f"| `{env_id}` | {spec.max_episode_steps} | {kwargs} |")

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 import re
 import sys
 from collections import defaultdict
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import t_quantile_975
+from agents.reporting import interval
 
 ORDER = ["zero", "pd", "sgn", "adaptive", "adaptive_pd", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,7 +38,7 @@ LABELS = {
     "sgn_kf": "sgn law on Kalman-filter rates",
     "pd_kf": "tuned PD on Kalman-filter rates",
     "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
-    "ppo scratch": "**PPO from scratch, diagnosed recipe, 1.5M env steps**",
+    "ppo scratch": "**PPO from scratch, diagnosed recipe, 2M env steps**",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",
     "sac residual": "residual SAC, 50k",
@@ -60,17 +59,6 @@ def group_name(label: str) -> tuple[str, int | None]:
     base = label[: match.start()]
     base = re.sub(r"^RiserVessel3D(Random)?-v\d+_", "", base)
     return base.replace("_", " "), int(match.group(1))
-
-
-def interval(values: np.ndarray) -> tuple[float, float]:
-    """Mean and 95% half-width; exactly 0 for identical samples (not a rounding residue)."""
-    values = np.asarray(values, dtype=float)
-    mean = float(np.mean(values))
-    if len(values) < 2:
-        return mean, math.nan
-    if np.ptp(values) <= 1e-12 * max(abs(mean), 1e-300):
-        return mean, 0.0
-    return mean, float(t_quantile_975(len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
 
 
 def _cell(entry: dict | None, reference: bool) -> str:

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import t_quantile_975
+from agents.reporting import t_quantile_975
 
 BASELINES = ("zero", "adaptive", "pd", "lqg")
 BOOTSTRAP = 2000

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluation import t_quantile_975
+from agents.reporting import t_quantile_975
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -10,7 +10,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
-from riser_gym.registration import ENV_IDS, register_envs
+from riser_gym.registration import ENV_IDS, RESIDUAL_ENV_IDS, register_envs
 from riser_gym.simulator import RiserSimulator, stable_dt
 
 __version__ = "0.1.0"
@@ -19,6 +19,7 @@ register_envs()
 
 __all__ = [
     "ENV_IDS",
+    "RESIDUAL_ENV_IDS",
     "CurrentLoad",
     "ForceLimits",
     "ObservationScales",

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-__all__ = ["ENV_IDS", "register_envs"]
+__all__ = ["ENV_IDS", "RESIDUAL_ENV_IDS", "register_envs"]
 
 #: Default episode: 100 s at the default control period of 0.1 s (also the horizon a crash is
 #: charged to, :data:`riser_gym.envs.task.DEFAULT_EPISODE_STEPS`).
@@ -24,8 +24,21 @@ ENV_IDS = {
 }
 
 
+#: The same tasks for residual RL in any library: the agent's action corrects the paper's
+#: adaptive law (``baselines.residual.ResidualWrapper``; kwargs ``alpha``, ``base``,
+#: ``smoothing`` and the task's). Single envs; ``gym.make_vec`` runs them in ``SyncVectorEnv``.
+RESIDUAL_ENV_IDS = {
+    "RiserVessel3DResidual-v1": {},
+    "RiserVessel3DRandomResidual-v1": dict(ENV_IDS["RiserVessel3DRandom-v1"]),
+}
+
+
 def register_envs() -> None:
-    """Register every id of :data:`ENV_IDS` (idempotent)."""
+    """Register every id of :data:`ENV_IDS` and :data:`RESIDUAL_ENV_IDS` (idempotent)."""
+    for env_id, kwargs in RESIDUAL_ENV_IDS.items():
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point="baselines.residual:make_residual_env",
+                         max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(kwargs))  # fmt: skip
     for env_id, kwargs in ENV_IDS.items():
         if env_id in gym.registry:
             continue

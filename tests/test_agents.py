@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 
+import gymnasium as gym
 import numpy as np
 import pytest
 
 from agents.checkpoints import find_checkpoints
 from agents.cli import evaluate, train
-from agents.factory import ALGORITHM_CLASSES, make_vec_env
+from agents.factory import ALGORITHM_CLASSES, POLICY_NAMES, make_vec_env
 from agents.residual import ResidualVecEnv
 
 ENV = "RiserVessel3D-v1"
@@ -52,6 +53,56 @@ def test_residual_with_zero_correction_reproduces_the_base_law(alpha, base):
     np.testing.assert_array_equal(obs_r[..., :12], obs_a)
     np.testing.assert_array_equal(rew_r, rew_a)
     assert np.abs(obs_r[..., 12:]).max() > 1e-3  # the base action is observed, and not trivially zero
+
+
+@pytest.mark.parametrize("smoothing, base", [(0.0, "adaptive"), (0.5, "pd")])
+def test_gymnasium_residual_wrapper_equals_the_sb3_one_bit_for_bit(smoothing, base):
+    """The registered residual ids (single Gymnasium envs) step exactly as ResidualVecEnv does on
+    SB3's DummyVecEnv of the plain task, across time-limit ends and resets."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    import riser_gym
+
+    n, steps = 2, 70
+    ids = {"RiserVessel3D-v1": "RiserVessel3DResidual-v1", "RiserVessel3DRandom-v1": "RiserVessel3DRandomResidual-v1"}
+    assert set(ids.values()) == set(riser_gym.RESIDUAL_ENV_IDS)
+    for plain_id, residual_id in ids.items():
+        kwargs = dict(SHORT, alpha=0.3, base=base, smoothing=smoothing)
+        singles = [gym.make(residual_id, **kwargs) for _ in range(n)]
+        dummy = DummyVecEnv([lambda plain_id=plain_id: gym.make(plain_id, **SHORT) for _ in range(n)])
+        sb3 = ResidualVecEnv(dummy, alpha=0.3, smoothing=smoothing, base=POLICY_NAMES[base].from_env(dummy))
+        sb3.seed(5)
+        obs_v = sb3.reset()
+        obs_s = np.stack([env.reset(seed=5 + i)[0] for i, env in enumerate(singles)])
+        np.testing.assert_array_equal(obs_s, obs_v)
+        rng = np.random.default_rng(1)
+        ends = 0
+        for _ in range(steps):
+            actions = rng.uniform(-1, 1, (n, 3)).astype(np.float32)
+            obs_v, rewards_v, dones_v, infos_v = sb3.step(actions)
+            for i, env in enumerate(singles):
+                obs, reward, terminated, truncated, info = env.step(actions[i])
+                assert np.float32(reward) == rewards_v[i]
+                np.testing.assert_array_equal(info["base_action"], infos_v[i]["base_action"])
+                if terminated or truncated:
+                    ends += 1
+                    np.testing.assert_array_equal(obs, infos_v[i]["terminal_observation"])
+                    obs, _ = env.reset()
+                np.testing.assert_array_equal(obs, obs_v[i])
+        assert ends >= 2 * n
+
+
+@pytest.mark.filterwarnings("ignore:.*different from the unwrapped version")  # it is a wrapper, on purpose
+def test_the_residual_env_passes_gymnasiums_checks_and_refuses_bad_kwargs():
+    from gymnasium.utils.env_checker import check_env
+
+    from baselines.residual import make_residual_env
+
+    check_env(make_residual_env(alpha=0.2, base="lqg", smoothing=0.5), skip_render_check=True)
+    for kwargs, message in (({"alpha": 2.0}, "alpha must be"), ({"base": "nosuch"}, "base must be one of"),
+                            ({"smoothing": 1.0}, "smoothing must be")):  # fmt: skip
+        with pytest.raises(ValueError, match=message):
+            gym.make("RiserVessel3DResidual-v1", **kwargs)
 
 
 def test_train_offers_every_baseline_as_a_residual_base():
@@ -317,7 +368,7 @@ def test_action_repeat_trains_on_the_same_score_that_evaluation_reads(crash):
         if done_r.all():
             break
     assert done_r.all() and done_p.all()
-    assert any(info["termination_reason"] for info in infos) == crash  # at step 13: within a repeat
+    assert any(info["termination_code"] for info in infos) == crash  # at step 13: within a repeat
     np.testing.assert_allclose(total_r, total_p, rtol=1e-5)  # float32 rewards, summed differently
     with pytest.raises(ValueError, match="action_repeat"):
         make_sb3_vec_env(ENV, num_envs=1, action_repeat=0)

@@ -338,7 +338,7 @@ def _episode_scores(policy_class, env_id: str, seeds: range) -> np.ndarray:
         action, _ = policy.predict(obs, episode_start=episode_start)
         obs, reward, episode_start, infos = venv.step(action)
         totals -= reward
-        assert not any(info["termination_reason"] for info in infos)
+        assert not any(info["termination_code"] for info in infos)
     venv.close()
     return totals
 

@@ -16,7 +16,8 @@ from gymnasium.vector import AutoresetMode
 
 import riser_gym
 from riser_gym.envs import DomainRandomization, RiserVesselEnv, RiserVesselVectorEnv
-from riser_gym.envs.task import INFO_KEYS, OBSERVATION_BOUND
+from riser_gym.envs.task import INFO_KEYS, OBSERVATION_BOUND, TERMINATION_CODES, TERMINATION_REASONS
+from riser_gym.envs.vector import VECTOR_INFO_KEYS
 from riser_gym.measurements import (
     ForceLimits,
     ObservationScales,
@@ -133,29 +134,68 @@ def _assert_info_equal(info_a: dict, info_b: dict, keys=INFO_KEYS):
             np.testing.assert_array_equal(a, b, err_msg=key)
 
 
+MODES = [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP, AutoresetMode.DISABLED]
+
+
+@pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
 @pytest.mark.parametrize(("env_id", "num_envs"), [(i, 3) for i in ENV_IDS] + [("RiserVessel3DRandom-v1", 9)])
-def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs):
+def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs, mode):
     # a low displacement limit makes some random episodes (of top offsets up to 10 m) terminate,
     # the time limit truncates the rest; 9 envs run the simulator's multi-threaded kernel
     random_task = env_id == "RiserVessel3DRandom-v1"
     kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if random_task else 50.0)
-    native = gym.make_vec(env_id, num_envs=num_envs, **kwargs)
-    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", **kwargs)
+    native = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=mode, **kwargs)  # a kwarg: a custom env
+    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode},
+                        **kwargs)  # fmt: skip
     assert isinstance(native, RiserVesselVectorEnv) and isinstance(sync, gym.vector.SyncVectorEnv)
+    assert native.autoreset_mode == mode == native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"]
+    keys = list(VECTOR_INFO_KEYS) + ["_" + k for k in VECTOR_INFO_KEYS]
     obs_n, info_n = native.reset(seed=11)
     obs_s, info_s = sync.reset(seed=11)
     np.testing.assert_array_equal(obs_n, obs_s)
-    _assert_info_equal(info_n, info_s)
+    _assert_info_equal(info_n, info_s, keys)
+    assert all(np.asarray(info_n[k]).dtype != object for k in info_n)  # every info value numeric or bool
     ends = np.zeros(2, dtype=int)
+    finals = 0
     for actions in _actions(5, 14, (num_envs, 3)):
         out_n, out_s = native.step(actions), sync.step(actions)
         for a, b in zip(out_n[:4], out_s[:4], strict=True):
             np.testing.assert_array_equal(a, b)
-        _assert_info_equal(out_n[4], out_s[4], list(INFO_KEYS) + ["_" + k for k in INFO_KEYS])
+        _assert_info_equal(out_n[4], out_s[4], keys)
+        if mode == AutoresetMode.SAME_STEP and "final_obs" in out_s[4]:
+            finals += 1
+            mask = out_s[4]["_final_obs"]
+            np.testing.assert_array_equal(out_n[4]["_final_obs"], mask)
+            np.testing.assert_array_equal(out_n[4]["final_obs"][mask], np.stack(out_s[4]["final_obs"][mask]))
+            final_n, final_s = out_n[4]["final_info"], out_s[4]["final_info"]
+            for key in VECTOR_INFO_KEYS:
+                np.testing.assert_array_equal(final_n["_" + key], final_s["_" + key])
+                np.testing.assert_array_equal(np.asarray(final_n[key])[mask], np.asarray(final_s[key])[mask])
+        if mode == AutoresetMode.DISABLED and (out_n[2] | out_n[3]).any():
+            ended = out_n[2] | out_n[3]
+            with pytest.raises(ValueError, match="reset them first"):
+                native.step(actions)
+            obs_n, _ = native.reset(options={"reset_mask": ended})
+            obs_s, _ = sync.reset(options={"reset_mask": ended.copy()})
+            np.testing.assert_array_equal(obs_n, obs_s)
         ends += [out_n[2].sum(), out_n[3].sum()]
-    assert ends[1] > 0  # truncations happened (and were autoreset)
+    assert ends[1] > 0  # truncations happened (and were reset)
     if random_task:
         assert ends[0] > 0  # and terminations too
+    if mode == AutoresetMode.SAME_STEP:
+        assert finals > 0
+
+
+def test_vector_env_get_set_attr_and_call():
+    vec = gym.make_vec("RiserVessel3D-v1", num_envs=2)
+    assert vec.get_attr("render_mode") == (None, None)
+    assert vec.call("render") == (None, None)
+    vec.set_attr("render_mode", ["rgb_array", "rgb_array"])
+    assert vec.render_mode == "rgb_array"
+    with pytest.raises(ValueError, match="whole batch"):
+        vec.set_attr("render_mode", [None, "rgb_array"])
+    with pytest.raises(ValueError, match="autoreset_mode must be"):
+        gym.make_vec("RiserVessel3D-v1", num_envs=2, autoreset_mode="sometimes")
 
 
 def test_vector_env_partial_reset_matches_sync_vector_env():
@@ -314,7 +354,7 @@ def test_time_limit_truncates_and_nothing_terminates_on_the_nominal_task():
     action = np.zeros(3, dtype=np.float32)
     for step in range(1, 1001):
         _, _, terminated, truncated, info = env.step(action)
-        assert terminated is False and info["termination_reason"] == ""
+        assert terminated is False and info["termination_code"] == 0
         assert truncated is (step == 1000)
     assert info["time"] == pytest.approx(100.0)
 
@@ -324,7 +364,8 @@ def test_displacement_limit_terminates_with_a_reason():
     env.reset(seed=0)
     _, _, terminated, truncated, info = env.step(np.zeros(3, dtype=np.float32))
     assert terminated is True and truncated is False
-    assert info["termination_reason"] == "displacement_limit"
+    assert TERMINATION_REASONS[info["termination_code"]] == "displacement_limit"
+    assert info["termination_code"] == TERMINATION_CODES["displacement_limit"] == 1
 
 
 def test_non_finite_state_terminates_with_a_finite_observation():
@@ -332,7 +373,8 @@ def test_non_finite_state_terminates_with_a_finite_observation():
     env.reset(seed=0)
     env.task.sim._x[0, 0, 50] = np.inf  # as if the integration had blown up
     obs, reward, terminated, _, info = env.step(np.zeros(3, dtype=np.float32))
-    assert terminated is True and info["termination_reason"] == "non_finite_state"
+    assert terminated is True and TERMINATION_REASONS[info["termination_code"]] == "non_finite_state"
+    assert info["termination_code"] == 2
     assert env.observation_space.contains(obs) and np.isfinite(reward)
     limit_cost = env.config.displacement_weight * 50.0**2
     assert info["displacement_cost"] == pytest.approx(limit_cost)
@@ -363,7 +405,7 @@ def test_crashing_never_pays_and_crashing_sooner_costs_more():
     assert fast_steps < slow_steps < 1000
     for steps, infos in ((fast_steps, fast_infos), (slow_steps, slow_infos)):
         last = infos[-1]
-        assert last["termination_reason"] == "displacement_limit"
+        assert last["termination_code"] == TERMINATION_CODES["displacement_limit"]
         assert last["max_displacement"] > 50.0
         assert all(info["termination_cost"] == 0.0 for info in infos[:-1])
         assert last["displacement_cost"] == pytest.approx(25.0)

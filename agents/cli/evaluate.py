@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import sys
 import time
 from pathlib import Path
@@ -154,16 +153,9 @@ def write_episodes(path: Path, results: dict, seed: int) -> None:
     atomic_write_text(path, buffer.getvalue())
 
 
-def _fmt(stat: dict, scale: float = 1.0, digits: int = 3) -> str:
-    mean, half = stat["mean"] * scale, stat["ci95"] * scale
-    if math.isnan(half):
-        return f"{mean:.{digits}g}"
-    if half <= 1e-6 * abs(mean):  # identical episodes (the deterministic nominal task), up to rounding
-        return f"{mean:.{digits}g} ± 0"
-    return f"{mean:.{digits}g} ± {half:.2g}"
-
-
 def markdown_table(summary: dict) -> str:
+    from agents.reporting import format_percent, format_stat
+
     header = ("| policy | score (lower is better) | vs adaptive | RMS disp. [m] | max disp. [m] | max top angle [deg] "
               "| control energy [N²s] | chattering [N/s] | diverged |")  # fmt: skip
     lines = [
@@ -175,12 +167,11 @@ def markdown_table(summary: dict) -> str:
     ]
     for name, e in summary["policies"].items():
         rel = e["relative_score"]
-        rel_text = f"{100 * rel['mean']:+.1f}% ± {100 * rel['ci95']:.1f}%" if name != REFERENCE else "reference"
-        lines.append(
-            f"| {name} | {_fmt(e['score'])} | {rel_text} | {_fmt(e['rms_displacement'])} | "
-            f"{_fmt(e['max_displacement'])} | {_fmt(e['max_top_angle'])} | {_fmt(e['control_energy'])} | "
-            f"{_fmt(e['chattering'])} | {int(round(e['diverged']['mean'] * e['diverged']['n']))} |"
-        )
+        rel_text = format_percent(rel["mean"], rel["ci95"]) if name != REFERENCE else "reference"
+        cells = [format_stat(e[m]) for m in ("rms_displacement", "max_displacement", "max_top_angle",
+                                               "control_energy", "chattering")]  # fmt: skip
+        diverged = int(round(e["diverged"]["mean"] * e["diverged"]["n"]))
+        lines.append(f"| {name} | {format_stat(e['score'])} | {rel_text} | {' | '.join(cells)} | {diverged} |")
     return "\n".join(lines)
 
 

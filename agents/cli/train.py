@@ -23,7 +23,6 @@ Every setting is checked, and the env and model are built, before any file is wr
 from __future__ import annotations
 
 import argparse
-import copy
 import json
 import signal
 import sys
@@ -242,158 +241,6 @@ class StopRequest:
               "(send it again to exit at once)", file=sys.stderr, flush=True)  # fmt: skip
 
 
-def _random_state(model) -> dict:
-    import random
-
-    import torch
-
-    # SB3 draws from the global generators (minibatch order, replay sampling, action noise)
-    state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate()}  # noqa: NPY002
-    if getattr(model.action_space, "_np_random", None) is not None:
-        state["action_space"] = model.action_space.np_random.bit_generator.state
-    return state
-
-
-def _set_random_state(model, state: dict) -> None:
-    import random
-
-    import torch
-
-    torch.set_rng_state(state["torch"])
-    np.random.set_state(state["numpy"])  # noqa: NPY002
-    random.setstate(state["random"])
-    if "action_space" in state:
-        model.action_space.np_random.bit_generator.state = state["action_space"]
-
-
-def _atomic_model_save(model, path: Path) -> None:
-    from agents.checkpoints import atomic_write
-
-    atomic_write(path, lambda temporary: model.save(temporary, exclude=["train"]))
-
-
-def make_callback(config: dict, run_dir: Path, history: list[dict], stop: StopRequest):
-    """One callback for the run: evaluations on the grid ``eval_freq, 2 eval_freq, ...`` (and
-    at the end), checkpoints, the exact budget and a clean stop on a signal.
-
-    Checkpoints are taken at the start of a rollout, the one point where nothing is in flight:
-    the model has just been updated and the random generators are those the next rollout
-    starts from (kept from just after the update, before SB3 resamples gSDE's noise), so a run
-    resumed from it repeats the uninterrupted run exactly."""
-    import pickle
-
-    from stable_baselines3.common.callbacks import BaseCallback
-    from stable_baselines3.common.vec_env import unwrap_vec_normalize
-
-    from agents import checkpoints
-    from agents.evaluation import run_episodes
-    from agents.factory import POLICY_NAMES, ActionRepeatPolicy, make_vec_env
-
-    class RunCallback(BaseCallback):
-        def __init__(self) -> None:
-            super().__init__()
-            self.history = list(history)
-            self.best = min((h["score"] for h in self.history), default=np.inf)
-            self.baseline_score = self.history[-1]["adaptive_score"] if self.history else None
-            self.stopped = False
-            self.last_checkpoint: int | None = None
-            self.rng_snapshot: dict | None = None
-
-        def _on_training_start(self) -> None:
-            done = self.num_timesteps
-            self.next_eval = (done // config["eval_freq"] + 1) * config["eval_freq"]
-            self.next_checkpoint = (done // config["checkpoint_freq"] + 1) * config["checkpoint_freq"]
-            self.rng_snapshot = _random_state(self.model)
-            learn_step = self.model.train
-
-            def train_then_snapshot(*args, **kwargs):
-                learn_step(*args, **kwargs)
-                self.rng_snapshot = _random_state(self.model)
-
-            self.model.train = train_then_snapshot  # an instance attribute; kept out of every save
-
-        def _on_rollout_end(self) -> None:
-            self.rng_snapshot = _random_state(self.model)  # off-policy agents before learning_starts
-
-        def _on_rollout_start(self) -> None:
-            if self.num_timesteps >= self.next_checkpoint or stop.signum is not None:
-                self.next_checkpoint = (self.num_timesteps // config["checkpoint_freq"] + 1) * config["checkpoint_freq"]
-                self.checkpoint()
-            if stop.signum is not None:
-                self.stopped = True
-
-        def checkpoint(self) -> None:
-            from agents.checkpoints import env_state
-
-            model = self.model
-            parts = {
-                "model.zip": lambda path: model.save(path, exclude=["train"]),
-                "env.pkl": lambda path: path.write_bytes(pickle.dumps(env_state(model.get_env()))),
-                "random.pkl": lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
-                "evaluations.json": lambda path: path.write_text(json.dumps(self.history, indent=1)),
-            }
-            if config["algo"] in ("sac", "td3"):
-                parts["replay_buffer.pkl"] = model.save_replay_buffer
-            written = checkpoints.write_checkpoint(run_dir / "checkpoints", self.num_timesteps, parts)
-            self.last_checkpoint = written.steps
-
-        def _evaluate(self) -> None:
-            k = config["eval_episodes"]
-            kwargs = dict(env_kwargs=config["env_kwargs"])
-            if self.baseline_score is None:
-                venv = make_vec_env(config["env"], k, **kwargs)
-                metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, config["eval_seed"])
-                self.baseline_score = float(np.mean(metrics["score"]))
-            venv = make_vec_env(config["env"], k, residual=config["residual"], alpha=config["alpha"],
-                                history=config["history"], normalize=config["normalize"],
-                                smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"),
-                                **kwargs)  # fmt: skip
-            training_norm = self.model.get_vec_normalize_env()
-            if training_norm is not None and config["normalize"]:  # evaluate with the statistics learnt so far
-                eval_norm = unwrap_vec_normalize(venv)
-                eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
-                eval_norm.training = False
-            repeat = config.get("action_repeat", 1)
-            policy = ActionRepeatPolicy(self.model, repeat) if repeat > 1 else self.model
-            metrics, _ = run_episodes(policy, venv, config["eval_seed"])
-            score = float(np.mean(metrics["score"]))
-            relative = score / self.baseline_score
-            self.logger.record("eval/score", score)
-            self.logger.record("eval/adaptive_score", self.baseline_score)
-            self.logger.record("eval/score_relative_to_adaptive", relative)
-            self.history.append({"timesteps": int(self.num_timesteps), "score": score,
-                                 "adaptive_score": self.baseline_score, "relative": relative})  # fmt: skip
-            if score < self.best:
-                self.best = score
-                if training_norm is not None:
-                    checkpoints.atomic_write(run_dir / "best_vecnormalize.pkl", training_norm.save)
-                _atomic_model_save(self.model, run_dir / "best_model.zip")
-            checkpoints.atomic_write_text(run_dir / "evaluations.json", json.dumps(self.history, indent=1))
-
-        def _on_step(self) -> bool:
-            if self.stopped:
-                return False
-            # the last evaluation waits for the end of training, so that it scores the final model
-            # (after PPO's last update, which follows the rollout's last step)
-            if self.num_timesteps >= self.next_eval and self.num_timesteps < config["timesteps"]:
-                self.next_eval = (self.num_timesteps // config["eval_freq"] + 1) * config["eval_freq"]
-                self._evaluate()
-            # the budget is exact: an on-policy rollout that would run past it is cut short (and
-            # not learnt from); SB3 would otherwise finish it and overshoot by up to n_steps * n_envs
-            rollout_step, rollout_steps = self.locals.get("n_steps"), self.locals.get("n_rollout_steps")
-            if self.num_timesteps >= config["timesteps"] and rollout_step is not None and rollout_steps is not None:
-                return rollout_step + 1 >= rollout_steps
-            return True
-
-        def _on_training_end(self) -> None:
-            if self.stopped:
-                return
-            if not self.history or self.history[-1]["timesteps"] != self.num_timesteps:
-                self._evaluate()
-
-    return RunCallback()
-
-
 def build(config: dict):
     """The run's training env stack and a fresh model (nothing written yet): every setting
     that SB3 or the env refuses fails here, before the run directory is touched."""
@@ -415,6 +262,7 @@ def build(config: dict):
 def _restore(config: dict, run_dir: Path, checkpoint, venv):
     import pickle
 
+    from agents.callbacks import set_random_state
     from agents.checkpoints import set_env_state
     from agents.factory import ALGORITHM_CLASSES
 
@@ -423,7 +271,7 @@ def _restore(config: dict, run_dir: Path, checkpoint, venv):
     if checkpoint.has("replay_buffer.pkl"):
         model.load_replay_buffer(checkpoint.part("replay_buffer.pkl"))
     set_env_state(venv, pickle.loads(checkpoint.part("env.pkl").read_bytes()))
-    _set_random_state(model, pickle.loads(checkpoint.part("random.pkl").read_bytes()))
+    set_random_state(model, pickle.loads(checkpoint.part("random.pkl").read_bytes()))
     return model, json.loads(checkpoint.part("evaluations.json").read_text())
 
 
@@ -438,6 +286,7 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
     from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
     from agents import checkpoints
+    from agents.callbacks import RunCallback, atomic_model_save
 
     run_dir = Path(config["out"])
     venv, model = built if built is not None else build(config)
@@ -476,7 +325,7 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
         remaining = config["timesteps"] - model.num_timesteps
         start = time.perf_counter()
         with StopRequest() as stop:
-            callback = make_callback(config, run_dir, history, stop)
+            callback = RunCallback(config, run_dir, history, stop)
             model.learn(total_timesteps=remaining, callback=callback, reset_num_timesteps=model.num_timesteps == 0,
                         progress_bar=config["progress_bar"], tb_log_name="run")  # fmt: skip
         if callback.stopped:
@@ -484,7 +333,7 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
                   f"python train.py --resume {run_dir}", file=sys.stderr)  # fmt: skip
             raise SystemExit(128 + stop.signum)
         del model.train  # the callback's wrapper (an instance attribute)
-        _atomic_model_save(model, run_dir / "final_model.zip")
+        atomic_model_save(model, run_dir / "final_model.zip")
         if norm is not None:
             checkpoints.atomic_write(run_dir / "vecnormalize.pkl", norm.save)
         wall = time.perf_counter() - start

@@ -83,8 +83,9 @@ class RiserVesselEnv(gym.Env):
 
     ## Episode End
     ``terminated`` when the state becomes non-finite or any node is further than
-    ``displacement_limit`` (50 m) from rest in any direction; ``info["termination_reason"]``
-    is then ``"non_finite_state"`` or ``"displacement_limit"`` (else ``""``). The terminating
+    ``displacement_limit`` (50 m) from rest in any direction; ``info["termination_code"]``
+    is then 2 or 1 (else 0; ``riser_gym.envs.task.TERMINATION_REASONS``: ``"non_finite_state"``,
+    ``"displacement_limit"``); every info value is numeric, so vectorised clients can batch it. The terminating
     step's displacement cost is that of the limit, ``displacement_weight * displacement_limit^2``
     (25 by default), and its ``termination_cost`` charges the same for every step left to the
     time limit (``horizon_steps``, default 1000): a crash at step ``k`` costs at least
@@ -176,5 +177,5 @@ def _scalar_info(info: dict) -> dict:
         "top_slope": info["top_slope"][0].copy(),
         "time": float(info["time"][0]),
         "force": info["force"][0].copy(),
-        "termination_reason": str(info["termination_reason"][0]),
+        "termination_code": int(info["termination_code"][0]),
     }

@@ -40,7 +40,7 @@ from riser_gym.params import RiserParams
 from riser_gym.registration import MAX_EPISODE_STEPS
 from riser_gym.simulator import RiserSimulator
 
-__all__ = ["DEFAULT_EPISODE_STEPS", "INFO_KEYS", "TaskConfig", "RiserTask"]
+__all__ = ["DEFAULT_EPISODE_STEPS", "INFO_KEYS", "TERMINATION_CODES", "TERMINATION_REASONS", "TaskConfig", "RiserTask"]
 
 #: The horizon a crash is charged to by default: the registered time limit (100 s at 0.1 s).
 DEFAULT_EPISODE_STEPS = MAX_EPISODE_STEPS
@@ -51,7 +51,8 @@ DEFAULT_EPISODE_STEPS = MAX_EPISODE_STEPS
 #: largest ``|p|, |q|, |r|`` over the nodes) of the whole riser; the exact, noise-free
 #: ``top_displacement`` [m] and ``top_slope`` ``(3,)`` (for analysis: the agent observes only
 #: the sampled, noisy ones); ``time`` [s]; the applied ``force`` ``(3,)`` [N]; and
-#: ``termination_reason``.
+#: ``termination_code`` (an integer, :data:`TERMINATION_CODES`: every info value is numeric,
+#: so that vectorised clients that batch every info value, such as torchrl, can).
 INFO_KEYS = (
     "displacement_cost",
     "effort_cost",
@@ -63,10 +64,14 @@ INFO_KEYS = (
     "top_slope",
     "time",
     "force",
-    "termination_reason",
+    "termination_code",
 )
-#: ``termination_reason`` values.
+#: Why an episode terminated (the names of the codes).
 NOT_TERMINATED, NON_FINITE, DISPLACEMENT_LIMIT = "", "non_finite_state", "displacement_limit"
+#: ``info["termination_code"]`` of each reason: 0 running (or truncated), 1 the displacement
+#: limit, 2 a non-finite state; :data:`TERMINATION_REASONS` maps a code back to its name.
+TERMINATION_CODES = {NOT_TERMINATED: 0, DISPLACEMENT_LIMIT: 1, NON_FINITE: 2}
+TERMINATION_REASONS = {code: reason for reason, code in TERMINATION_CODES.items()}
 #: Observations are clipped to ``[-OBSERVATION_BOUND, OBSERVATION_BOUND]``, the finite bounds
 #: of the space; inside the displacement limit the scaled signals of a controlled riser stay
 #: far below it (order one on the paper's case).
@@ -336,7 +341,7 @@ class RiserTask:
             "top_slope": top[ids, 3:],
             "time": np.zeros(k),
             "force": np.zeros((k, 3)),
-            "termination_reason": np.full(k, NOT_TERMINATED, dtype=object),
+            "termination_code": np.zeros(k, dtype=np.int64),
         }
         return observation, info
 
@@ -403,6 +408,6 @@ class RiserTask:
             "top_slope": top[:, 3:],
             "time": self.sim.t,
             "force": force,
-            "termination_reason": reason,
+            "termination_code": np.array([TERMINATION_CODES[r] for r in reason], dtype=np.int64),
         }
         return observation, reward, terminated, truncated, info

@@ -12,7 +12,10 @@ from gymnasium.vector.utils import batch_space
 from riser_gym.envs.riser_env import RiserVesselEnv, action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 
-__all__ = ["RiserVesselVectorEnv", "seeded_generators"]
+__all__ = ["VECTOR_INFO_KEYS", "RiserVesselVectorEnv", "seeded_generators"]
+
+#: The vector env's info keys: the single env's (all numeric).
+VECTOR_INFO_KEYS = INFO_KEYS
 
 
 def seeded_generators(num_envs: int, seed) -> list[np.random.Generator]:
@@ -33,19 +36,31 @@ def seeded_generators(num_envs: int, seed) -> list[np.random.Generator]:
 class RiserVesselVectorEnv(VectorEnv):
     """``num_envs`` independent :class:`RiserVesselEnv` tasks on one batched simulator.
 
-    Steps match a ``SyncVectorEnv`` of single envs made with the same kwargs and seeds, with
-    Gymnasium's default ``NEXT_STEP`` autoreset: the step after an env terminates or truncates
-    resets it (its action is ignored, its reward is 0 and its ``info`` is the reset's). Env ``i``
-    draws its randomness from its own generator, seeded ``seed + i``.
+    Steps match a ``SyncVectorEnv`` of single envs made with the same kwargs, seeds and
+    ``autoreset_mode`` (Gymnasium's three, ``gym.make_vec(id, n, autoreset_mode=...)``):
+
+    - ``NEXT_STEP`` (the default): the step after an env terminates or truncates resets it (its
+      action is ignored, its reward is 0 and its ``info`` is the reset's);
+    - ``SAME_STEP``: an env that ends is reset in the same step; the step returns the reset's
+      observation and info, with the ended episode's last observation and info in
+      ``info["final_obs"]`` and ``info["final_info"]`` (masks ``"_final_obs"``, ``"_final_info"``);
+    - ``DISABLED``: no autoreset; reset ended envs with ``reset(options={"reset_mask": m})``
+      (stepping an ended env is an error).
+
+    Env ``i`` draws its randomness from its own generator, seeded ``seed + i``.
 
     Args:
         num_envs: batch size.
         max_episode_steps: time limit in steps (``gym.make_vec`` passes the registered 1000).
         render_mode: ``None`` or ``"rgb_array"`` (``render()`` returns one frame per env).
+        autoreset_mode: a ``gymnasium.vector.AutoresetMode`` or its value (``"NextStep"``,
+            ``"SameStep"``, ``"Disabled"``).
         **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
 
-    ``info`` holds, for each key of the single env's info, a ``(num_envs, ...)`` array and the
-    all-true mask ``"_" + key`` (every env reports every key, at steps and at resets alike).
+    ``info`` holds, for each key of :data:`VECTOR_INFO_KEYS` (the single env's, all numeric), a
+    ``(num_envs, ...)`` array and its mask ``"_" + key`` (every env reports every key, at steps
+    and at resets alike). The batch is one object: ``get_attr``/``call`` give its attribute (or
+    the result of calling it) once per env, and ``set_attr`` sets it for the whole batch.
     """
 
     metadata = {
@@ -59,8 +74,15 @@ class RiserVesselVectorEnv(VectorEnv):
         num_envs: int = 1,
         max_episode_steps: int | None = 1000,
         render_mode: str | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         **task_kwargs: Any,
     ) -> None:
+        try:
+            autoreset_mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            allowed = [mode.value for mode in AutoresetMode]
+            message = f"autoreset_mode must be an AutoresetMode or one of {allowed}, got {autoreset_mode!r}"
+            raise ValueError(message) from None
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -73,7 +95,8 @@ class RiserVesselVectorEnv(VectorEnv):
         self.single_action_space = action_space()
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_dt}
+        self.autoreset_mode = autoreset_mode
+        self.metadata = {**self.metadata, "render_fps": 1.0 / self.config.control_dt, "autoreset_mode": autoreset_mode}
         self._generators = seeded_generators(self.num_envs, None)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._all_envs = np.arange(self.num_envs)
@@ -109,7 +132,11 @@ class RiserVesselVectorEnv(VectorEnv):
         return self._observation.copy(), self._masked(_scatter(info, ids, self.num_envs), mask)
 
     def step(self, actions):
-        skip = self._autoreset if self._autoreset.any() else None
+        mode = self.autoreset_mode
+        if mode == AutoresetMode.DISABLED and self._autoreset.any():
+            raise ValueError(f"envs {np.flatnonzero(self._autoreset).tolist()} have ended: with autoreset_mode "
+                             "DISABLED, reset them first (reset(options={'reset_mask': mask}))")  # fmt: skip
+        skip = self._autoreset if mode == AutoresetMode.NEXT_STEP and self._autoreset.any() else None
         obs, reward, terminated, truncated, info = self.task.step(actions, self._generators, skip)
         if skip is not None:  # NEXT_STEP autoreset: these envs start over instead of stepping
             ids = np.flatnonzero(skip)
@@ -117,19 +144,55 @@ class RiserVesselVectorEnv(VectorEnv):
             reward[ids], terminated[ids], truncated[ids] = 0.0, False, False
             for key in INFO_KEYS:
                 info[key][ids] = reset_info[key]
-        self._autoreset = terminated | truncated
+        ended = terminated | truncated
+        final = None
+        if mode == AutoresetMode.SAME_STEP and ended.any():  # reset now; the ended episode goes in info
+            ids = np.flatnonzero(ended)
+            final = (obs.copy(), {key: np.array(value, copy=True) for key, value in info.items()}, ids)
+            obs[ids], reset_info = self.task.reset(ids, self._generators)
+            for key in INFO_KEYS:
+                info[key][ids] = reset_info[key]
+            ended = np.zeros_like(ended)
+        self._autoreset = ended
         self._observation = obs
-        return obs.copy(), reward, terminated, truncated, self._masked(info, self._mask)
+        out = self._masked(info, self._mask)
+        if final is not None:
+            final_obs, final_info, ids = final
+            mask = np.zeros(self.num_envs, dtype=bool)
+            mask[ids] = True
+            out["final_obs"] = np.where(mask[:, None], final_obs, 0.0).astype(obs.dtype)
+            out["_final_obs"] = mask
+            out["final_info"] = self._masked(_scatter(final_info, ids, self.num_envs, rows_of_all=True), mask)
+            out["_final_info"] = mask.copy()
+        return obs.copy(), reward, terminated, truncated, out
 
     @staticmethod
     def _masked(info: dict, mask: np.ndarray) -> dict:
         """Gymnasium's vector info: each key's array and its ``"_" + key`` mask (one shared copy)."""
         mask = mask.copy()
         out = {}
-        for key in INFO_KEYS:
+        for key in VECTOR_INFO_KEYS:
             out[key] = info[key]
             out["_" + key] = mask
         return out
+
+    # The batch has no sub-env objects: an attribute is the batch's own, the same for every env.
+    def get_attr(self, name: str) -> tuple:
+        return tuple(getattr(self, name) for _ in range(self.num_envs))
+
+    def call(self, name: str, *args: Any, **kwargs: Any) -> tuple:
+        value = getattr(self, name)
+        result = value(*args, **kwargs) if callable(value) else value
+        return tuple(result for _ in range(self.num_envs))
+
+    def set_attr(self, name: str, values: Any) -> None:
+        if isinstance(values, (list, tuple)):
+            if len(values) != self.num_envs:
+                raise ValueError(f"set_attr takes one value or num_envs={self.num_envs} values, got {len(values)}")
+            if any(v is not values[0] and v != values[0] for v in values[1:]):
+                raise ValueError("RiserVesselVectorEnv sets attributes on the whole batch: the values must be equal")
+            values = values[0]
+        setattr(self, name, values)
 
     def render(self):
         if self.render_mode is None:
@@ -153,11 +216,12 @@ class RiserVesselVectorEnv(VectorEnv):
         return state
 
 
-def _scatter(info: dict, ids: np.ndarray, num_envs: int) -> dict:
-    """A batched info for ``ids`` spread onto ``num_envs`` rows (other rows zero or empty)."""
+def _scatter(info: dict, ids: np.ndarray, num_envs: int, rows_of_all: bool = False) -> dict:
+    """A batched info for ``ids`` spread onto ``num_envs`` rows (other rows zero or empty);
+    with ``rows_of_all`` the info already has ``num_envs`` rows and only ``ids`` are kept."""
     out = {}
     for key in INFO_KEYS:
-        value = info[key]
+        value = info[key][ids] if rows_of_all else info[key]
         full = np.zeros((num_envs, *value.shape[1:]), dtype=value.dtype)
         if value.dtype == object:
             full[:] = None

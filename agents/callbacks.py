@@ -1,0 +1,162 @@
+"""The training run's callback (``train.py``): periodic evaluation next to the adaptive law,
+crash-safe checkpoints (:mod:`agents.checkpoints`), the exact budget and a clean stop."""
+
+from __future__ import annotations
+
+import copy
+import json
+import pickle
+import random
+from pathlib import Path
+
+import numpy as np
+import torch
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.vec_env import unwrap_vec_normalize
+
+from agents import checkpoints
+from agents.checkpoints import env_state
+from agents.evaluation import run_episodes
+from agents.factory import POLICY_NAMES, ActionRepeatPolicy, make_vec_env
+
+__all__ = ["RunCallback", "atomic_model_save", "random_state", "set_random_state"]
+
+
+def random_state(model) -> dict:
+    # SB3 draws from the global generators (minibatch order, replay sampling, action noise)
+    state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate()}  # noqa: NPY002
+    if getattr(model.action_space, "_np_random", None) is not None:
+        state["action_space"] = model.action_space.np_random.bit_generator.state
+    return state
+
+
+def set_random_state(model, state: dict) -> None:
+    torch.set_rng_state(state["torch"])
+    np.random.set_state(state["numpy"])  # noqa: NPY002
+    random.setstate(state["random"])
+    if "action_space" in state:
+        model.action_space.np_random.bit_generator.state = state["action_space"]
+
+
+def atomic_model_save(model, path: Path) -> None:
+    checkpoints.atomic_write(path, lambda temporary: model.save(temporary, exclude=["train"]))
+
+
+class RunCallback(BaseCallback):
+    """The run's one callback: evaluations on the grid ``eval_freq, 2 eval_freq, ...`` (the
+    last one after training ends, so that it scores the final model), checkpoints, the exact
+    budget and a clean stop when ``self.stop.signum`` is set (a signal, :class:`StopRequest`).
+
+    Checkpoints are taken at the start of a rollout, the one point where nothing is in flight:
+    the model has just been updated and the random generators are those the next rollout
+    starts from (kept from just after the update, before SB3 resamples gSDE's noise), so a run
+    resumed from one repeats the uninterrupted run exactly.
+
+    Args:
+        config: the run's config (``train.py``'s).
+        run_dir: the run directory.
+        history: the evaluations so far (a resumed run's, from its checkpoint).
+        stop: anything with a ``signum`` attribute, ``None`` until a stop is asked for.
+    """
+
+    def __init__(self, config: dict, run_dir: Path, history: list[dict], stop) -> None:
+        super().__init__()
+        self.config, self.run_dir, self.stop = config, Path(run_dir), stop
+        self.history = list(history)
+        self.best = min((h["score"] for h in self.history), default=np.inf)
+        self.baseline_score = self.history[-1]["adaptive_score"] if self.history else None
+        self.stopped = False
+        self.last_checkpoint: int | None = None
+        self.rng_snapshot: dict | None = None
+
+    def _on_training_start(self) -> None:
+        done = self.num_timesteps
+        self.next_eval = (done // self.config["eval_freq"] + 1) * self.config["eval_freq"]
+        self.next_checkpoint = (done // self.config["checkpoint_freq"] + 1) * self.config["checkpoint_freq"]
+        self.rng_snapshot = random_state(self.model)
+        learn_step = self.model.train
+
+        def train_then_snapshot(*args, **kwargs):
+            learn_step(*args, **kwargs)
+            self.rng_snapshot = random_state(self.model)
+
+        self.model.train = train_then_snapshot  # an instance attribute; kept out of every save
+
+    def _on_rollout_end(self) -> None:
+        self.rng_snapshot = random_state(self.model)  # off-policy agents before learning_starts
+
+    def _on_rollout_start(self) -> None:
+        if self.num_timesteps >= self.next_checkpoint or self.stop.signum is not None:
+            every = self.config["checkpoint_freq"]
+            self.next_checkpoint = (self.num_timesteps // every + 1) * every
+            self.checkpoint()
+        if self.stop.signum is not None:
+            self.stopped = True
+
+    def checkpoint(self) -> None:
+
+        model = self.model
+        parts = {
+            "model.zip": lambda path: model.save(path, exclude=["train"]),
+            "env.pkl": lambda path: path.write_bytes(pickle.dumps(env_state(model.get_env()))),
+            "random.pkl": lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
+            "evaluations.json": lambda path: path.write_text(json.dumps(self.history, indent=1)),
+        }
+        if self.config["algo"] in ("sac", "td3"):
+            parts["replay_buffer.pkl"] = model.save_replay_buffer
+        written = checkpoints.write_checkpoint(self.run_dir / "checkpoints", self.num_timesteps, parts)
+        self.last_checkpoint = written.steps
+
+    def _evaluate(self) -> None:
+        k = self.config["eval_episodes"]
+        kwargs = dict(env_kwargs=self.config["env_kwargs"])
+        if self.baseline_score is None:
+            venv = make_vec_env(self.config["env"], k, **kwargs)
+            metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, self.config["eval_seed"])
+            self.baseline_score = float(np.mean(metrics["score"]))
+        venv = make_vec_env(self.config["env"], k, residual=self.config["residual"], alpha=self.config["alpha"],
+                            history=self.config["history"], normalize=self.config["normalize"],
+                            smoothing=self.config.get("smoothing", 0.0), base=self.config.get("base", "adaptive"),
+                            **kwargs)  # fmt: skip
+        training_norm = self.model.get_vec_normalize_env()
+        if training_norm is not None and self.config["normalize"]:  # evaluate with the statistics learnt so far
+            eval_norm = unwrap_vec_normalize(venv)
+            eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
+            eval_norm.training = False
+        repeat = self.config.get("action_repeat", 1)
+        policy = ActionRepeatPolicy(self.model, repeat) if repeat > 1 else self.model
+        metrics, _ = run_episodes(policy, venv, self.config["eval_seed"])
+        score = float(np.mean(metrics["score"]))
+        relative = score / self.baseline_score
+        self.logger.record("eval/score", score)
+        self.logger.record("eval/adaptive_score", self.baseline_score)
+        self.logger.record("eval/score_relative_to_adaptive", relative)
+        self.history.append({"timesteps": int(self.num_timesteps), "score": score,
+                             "adaptive_score": self.baseline_score, "relative": relative})  # fmt: skip
+        if score < self.best:
+            self.best = score
+            if training_norm is not None:
+                checkpoints.atomic_write(self.run_dir / "best_vecnormalize.pkl", training_norm.save)
+            atomic_model_save(self.model, self.run_dir / "best_model.zip")
+        checkpoints.atomic_write_text(self.run_dir / "evaluations.json", json.dumps(self.history, indent=1))
+
+    def _on_step(self) -> bool:
+        if self.stopped:
+            return False
+        # the last evaluation waits for the end of training, so that it scores the final model
+        # (after PPO's last update, which follows the rollout's last step)
+        if self.num_timesteps >= self.next_eval and self.num_timesteps < self.config["timesteps"]:
+            self.next_eval = (self.num_timesteps // self.config["eval_freq"] + 1) * self.config["eval_freq"]
+            self._evaluate()
+        # the budget is exact: an on-policy rollout that would run past it is cut short (and
+        # not learnt from); SB3 would otherwise finish it and overshoot by up to n_steps * n_envs
+        rollout_step, rollout_steps = self.locals.get("n_steps"), self.locals.get("n_rollout_steps")
+        if self.num_timesteps >= self.config["timesteps"] and rollout_step is not None and rollout_steps is not None:
+            return rollout_step + 1 >= rollout_steps
+        return True
+
+    def _on_training_end(self) -> None:
+        if self.stopped:
+            return
+        if not self.history or self.history[-1]["timesteps"] != self.num_timesteps:
+            self._evaluate()

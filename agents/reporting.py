@@ -1,0 +1,64 @@
+"""Intervals and their formatting, in one place for every table of the project (evaluate.py,
+the sweep summaries, results/aggregate.py, the learning curves): the mean of a sample with the
+half-width of its 95 % Student-t interval, exactly 0 for identical samples (the deterministic
+nominal task) rather than a rounding residue, and the texts ``mean ± half`` and ``+x% ± y%``.
+Only numpy and the standard library."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["format_percent", "format_stat", "interval", "summarize", "t_quantile_975"]
+
+# two-sided 95% Student-t quantiles for 1..30 degrees of freedom
+_T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+         2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+         2.052, 2.048, 2.045, 2.042)  # fmt: skip
+
+
+def t_quantile_975(dof: int) -> float:
+    """The 97.5% quantile of Student's t with ``dof`` degrees of freedom."""
+    if dof < 1:
+        return math.nan
+    return _T975[dof - 1] if dof <= len(_T975) else 1.96 + 2.4 / dof
+
+
+def summarize(values) -> dict[str, float]:
+    """``{"mean", "ci95", "n"}``: the mean and the half-width of its 95% interval (Student t;
+    NaN for one value, exactly 0 when all values are equal)."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    mean = float(np.mean(values))
+    if n < 2:
+        half = math.nan
+    elif np.ptp(values) <= 1e-12 * max(abs(mean), 1e-300):
+        half = 0.0
+    else:
+        half = float(t_quantile_975(n - 1) * np.std(values, ddof=1) / math.sqrt(n))
+    return {"mean": mean, "ci95": half, "n": n}
+
+
+def interval(values) -> tuple[float, float]:
+    """``(mean, half-width)`` of :func:`summarize`."""
+    stat = summarize(values)
+    return stat["mean"], stat["ci95"]
+
+
+def format_stat(stat: dict, scale: float = 1.0, digits: int = 3) -> str:
+    """``mean ± half`` of a :func:`summarize` dict (``± 0`` for identical samples)."""
+    mean, half = stat["mean"] * scale, stat["ci95"] * scale
+    if math.isnan(half):
+        return f"{mean:.{digits}g}"
+    if half <= 1e-6 * abs(mean):  # identical episodes (the deterministic nominal task), up to rounding
+        return f"{mean:.{digits}g} ± 0"
+    return f"{mean:.{digits}g} ± {half:.2g}"
+
+
+def format_percent(value: float, half: float = math.nan, digits: int = 1) -> str:
+    """``+x% ± y%`` of a relative value and its half-width (``""`` for NaN)."""
+    if math.isnan(value):
+        return ""
+    text = f"{100 * value:+.{digits}f}%"
+    return text if math.isnan(half) else f"{text} ± {100 * half:.{digits}f}%"
