@@ -113,7 +113,7 @@ def reference_scores(env_id: str, episodes: int) -> None:
             for key in parts:
                 parts[key] += info[key]
             if terminated.any():
-                raise RuntimeError(f"{name} ended an episode early: {info['termination_reason']}")
+                raise RuntimeError(f"{name} ended an episode early: termination code {info['termination_code']}")
         means = {key: value.mean() for key, value in parts.items()}
         peak_text = ", ".join(f"{p:.3f}" for p in peak)
         print(
