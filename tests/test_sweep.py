@@ -18,6 +18,7 @@ pytest.importorskip("yaml")
 from agents import sweep  # noqa: E402
 from agents.checkpoints import find_checkpoints  # noqa: E402
 from agents.cli import train  # noqa: E402
+from agents.sweep.runner import FAULT_FILE  # noqa: E402
 
 SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"
 
@@ -48,6 +49,13 @@ def local_ray():
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     yield ray
     ray.shutdown()
+
+
+def _inject_fault(trial_dir: Path) -> None:
+    """The trial's training process will exit hard after its first checkpoint, once (the
+    runner's test-only hook, ``agents.sweep.runner.FAULT_FILE``)."""
+    trial_dir.mkdir(parents=True)
+    (trial_dir / FAULT_FILE).touch()
 
 
 def _checkpoint_steps(run_dir: Path) -> list[int]:
@@ -95,7 +103,7 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
         ({"grid": {"algo": ["ppo"], "sed": [0]}}, "unknown key 'sed'"),
         ({"grid": {"algo": []}}, "non-empty list"),
         ({"evaluate": {"episodes": 2, "seeds": 1}}, "unknown key 'seeds'"),
-        ({"_test_fault": ["nosuch"]}, "names no trial"),
+        ({"_test_fault": ["ppo"]}, "unknown key '_test_fault'"),
         ({"grid": {"algo": ["ppo"], "hp.gamma": [2.0]}}, "--hp gamma must be in (0, 1]"),
         ({"grid": {"algo": ["ppo"], "hp.net_arch": [[-1]]}}, "--hp net_arch must be one or more layer sizes"),
         ({"train": {"env_kwargs": {"n_elements": 3}}}, "n_elements must be >= 4"),
@@ -122,8 +130,9 @@ def test_the_package_does_not_import_ray_or_yaml():
 
 
 def test_sweep_retries_a_killed_trial_from_its_checkpoint_and_skips_finished_ones(tmp_path, local_ray):
-    spec = _spec("killed", _test_fault=["sac"])  # sac exits hard after its first checkpoint, once
+    spec = _spec("killed")
     out = tmp_path / "sweep"
+    _inject_fault(out / "sac")  # sac exits hard after its first checkpoint, once
     lines: list[str] = []
     rows = {r["trial"]: r for r in sweep.run_sweep(spec, out, echo=lines.append)}
     assert {name: r["status"] for name, r in rows.items()} == {"ppo": "done", "sac": "done"}
@@ -157,8 +166,9 @@ def test_sweep_retries_a_killed_trial_from_its_checkpoint_and_skips_finished_one
 
 
 def test_an_interrupted_sweep_loses_nothing_when_rerun(tmp_path, local_ray):
-    spec = _spec("interrupted", grid={"algo": ["ppo"]}, _test_fault=["ppo"], ray={"max_retries": 0})
+    spec = _spec("interrupted", grid={"algo": ["ppo"]}, ray={"max_retries": 0})
     out = tmp_path / "sweep"
+    _inject_fault(out / "ppo")
     (row,) = sweep.run_sweep(spec, out, echo=lambda line: None)
     assert row["status"] == "failed" and "exited with 75" in row["error"]
     assert row["timesteps"] == "128 (checkpoint)"
