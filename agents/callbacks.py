@@ -114,10 +114,17 @@ class RunCallback(BaseCallback):
             venv = make_vec_env(self.config["env"], k, **kwargs)
             metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, self.config["eval_seed"])
             self.baseline_score = float(np.mean(metrics["score"]))
-        venv = make_vec_env(self.config["env"], k, residual=self.config["residual"], alpha=self.config["alpha"],
-                            history=self.config["history"], normalize=self.config["normalize"],
-                            smoothing=self.config.get("smoothing", 0.0), base=self.config.get("base", "adaptive"),
-                            **kwargs)  # fmt: skip
+        venv = make_vec_env(
+            self.config["env"],
+            k,
+            residual=self.config["residual"],
+            alpha=self.config["alpha"],
+            history=self.config["history"],
+            normalize=self.config["normalize"],
+            smoothing=self.config.get("smoothing", 0.0),
+            base=self.config.get("base", "adaptive"),
+            **kwargs,
+        )
         training_norm = self.model.get_vec_normalize_env()
         if training_norm is not None and self.config["normalize"]:  # evaluate with the statistics learnt so far
             eval_norm = unwrap_vec_normalize(venv)
@@ -131,8 +138,14 @@ class RunCallback(BaseCallback):
         self.logger.record("eval/score", score)
         self.logger.record("eval/adaptive_score", self.baseline_score)
         self.logger.record("eval/score_relative_to_adaptive", relative)
-        self.history.append({"timesteps": int(self.num_timesteps), "score": score,
-                             "adaptive_score": self.baseline_score, "relative": relative})  # fmt: skip
+        self.history.append(
+            {
+                "timesteps": int(self.num_timesteps),
+                "score": score,
+                "adaptive_score": self.baseline_score,
+                "relative": relative,
+            }
+        )
         if score < self.best:
             self.best = score
             if training_norm is not None:

@@ -256,8 +256,10 @@ def run_lock(run_dir: str | Path, say: Callable[[str], None] = print):
             if not isinstance(holder, dict):
                 holder = {}
             if holder.get("host", me["host"]) != me["host"]:
-                raise RunLocked(f"{run_dir} is locked by pid {holder.get('pid')} on host {holder['host']} ({path}); "
-                                "delete the lock file if that run is certainly gone") from None  # fmt: skip
+                raise RunLocked(
+                    f"{run_dir} is locked by pid {holder.get('pid')} on host {holder['host']} ({path}); "
+                    "delete the lock file if that run is certainly gone"
+                ) from None
             if _alive(holder):
                 raise RunLocked(f"{run_dir} is in use by pid {holder['pid']} (lock {path})") from None
             say(f"taking over the stale lock of pid {holder.get('pid')} (no longer running) on {run_dir}")
@@ -302,7 +304,8 @@ def set_env_state(venv, layers: list[tuple[str, dict]]) -> None:
     """Load :func:`env_state`'s ``layers`` into a stack of the same layers."""
     for name, state in layers:
         if venv is None or type(venv).__qualname__ != name:
-            raise ValueError(f"the env stack differs from the saved one: {type(venv).__qualname__} where the "
-                             f"checkpoint has {name}")  # fmt: skip
+            raise ValueError(
+                f"the env stack differs from the saved one: {type(venv).__qualname__} where the checkpoint has {name}"
+            )
         vars(venv).update(state)
         venv = getattr(venv, "venv", None)

@@ -40,6 +40,7 @@ METRICS = (
     "length",
 )
 
+
 @dataclass
 class EpisodeTraces:
     """Time traces of one episode (the first env's), for plots."""
@@ -98,5 +99,3 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
     totals["chattering"] = totals["chattering"] / duration
     traces = EpisodeTraces(np.array(trace_t), np.array(trace_top).reshape(-1, 3), np.array(trace_force).reshape(-1, 3))
     return totals, traces
-
-

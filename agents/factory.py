@@ -91,8 +91,9 @@ def make_vec_env(
     check_env_id(env_id)
     if residual and action_repeat != 1:
         # the base law must act every control period; a held residual would hold the law too
-        raise ValueError(f"action_repeat must be 1 for a residual agent (its base law acts every period), got "
-                         f"{action_repeat}")  # fmt: skip
+        raise ValueError(
+            f"action_repeat must be 1 for a residual agent (its base law acts every period), got {action_repeat}"
+        )
     if isinstance(history, bool) or not isinstance(history, int) or history < 1:
         raise ValueError(f"history must be an integer >= 1, got {history!r}")
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))
@@ -187,9 +188,15 @@ def make_model(
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
     model = ALGORITHM_CLASSES[algo](
-        "MlpPolicy", venv, policy_kwargs=policy_kwargs, seed=seed, tensorboard_log=tensorboard_log,
-        device="cpu", verbose=0, **hp,
-    )  # fmt: skip
+        "MlpPolicy",
+        venv,
+        policy_kwargs=policy_kwargs,
+        seed=seed,
+        tensorboard_log=tensorboard_log,
+        device="cpu",
+        verbose=0,
+        **hp,
+    )
     if zero_init:
         zero_init_action_head(model)
     return model
@@ -213,8 +220,10 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
             raise ValueError(f"no model zip {path}")
         run_dir, model_path = path.parent, path
         if not (run_dir / "config.json").is_file():
-            raise ValueError(f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
-                             "env stack it was trained on")  # fmt: skip
+            raise ValueError(
+                f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
+                "env stack it was trained on"
+            )
     elif path.is_dir():
         run_dir = path
         read_run_config(run_dir)
@@ -222,15 +231,19 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
         if model_path is None:
             raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     else:
-        raise ValueError(f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "
-                         f"zip, got {str(name)!r}")  # fmt: skip
+        raise ValueError(
+            f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "
+            f"zip, got {str(name)!r}"
+        )
     stem = model_path.name.removesuffix(".zip")
     candidates = {"best_model": "best_vecnormalize.pkl", "final_model": "vecnormalize.pkl"}
     stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
     config = read_run_config(run_dir)
     if config.get("normalize", False) and not stats.is_file():
-        raise ValueError(f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
-                         f"be beside it in {run_dir}")  # fmt: skip
+        raise ValueError(
+            f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
+            f"be beside it in {run_dir}"
+        )
     return run_dir, model_path, stats if stats.is_file() else None
 
 
@@ -246,10 +259,17 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     merged_kwargs = dict(config.get("env_kwargs") or {})
     merged_kwargs.update(env_kwargs or {})
     venv = make_vec_env(
-        env_id, n_envs, merged_kwargs, residual=config["residual"], alpha=config["alpha"], history=config["history"],
-        normalize=config.get("normalize", False), normalize_stats=stats, smoothing=config.get("smoothing", 0.0),
+        env_id,
+        n_envs,
+        merged_kwargs,
+        residual=config["residual"],
+        alpha=config["alpha"],
+        history=config["history"],
+        normalize=config.get("normalize", False),
+        normalize_stats=stats,
+        smoothing=config.get("smoothing", 0.0),
         base=config.get("base", "adaptive"),
-    )  # fmt: skip
+    )
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     repeat = int(config.get("action_repeat", 1))
     return (ActionRepeatPolicy(model, repeat) if repeat > 1 else model), venv

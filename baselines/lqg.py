@@ -297,9 +297,26 @@ def design_axis(
     prior_cov[n_x:, n_x:] = prior_d[1][:n_d, :n_d]
     gains, steady_cov = kalman_gains(Az, Cz, Qz, noise, prior_cov)
     return AxisDesign(
-        axis=model.axis, K=K, K0=K0, P=P, F=F, G=G, Q=Q, N=N, R=R, Az=Az, Bz=Bz, Cz=Cz, process_cov=Qz,
-        noise_cov=noise, gains=gains, steady_cov=steady_cov, prior_mean=prior_mean, n_x=n_x, n_d=n_d,
-    )  # fmt: skip
+        axis=model.axis,
+        K=K,
+        K0=K0,
+        P=P,
+        F=F,
+        G=G,
+        Q=Q,
+        N=N,
+        R=R,
+        Az=Az,
+        Bz=Bz,
+        Cz=Cz,
+        process_cov=Qz,
+        noise_cov=noise,
+        gains=gains,
+        steady_cov=steady_cov,
+        prior_mean=prior_mean,
+        n_x=n_x,
+        n_d=n_d,
+    )
 
 
 def _initial_shape_prior(params: RiserParams, randomization: DomainRandomization, s: np.ndarray):
@@ -315,13 +332,17 @@ def _initial_shape_prior(params: RiserParams, randomization: DomainRandomization
     n = len(s) - 1
     # (count, frequencies, mode shape, amplitude range) of the higher modes per axis
     transverse = (
-        randomization.n_transverse_modes, modes.transverse_frequencies, modes.transverse_mode_shape,
+        randomization.n_transverse_modes,
+        modes.transverse_frequencies,
+        modes.transverse_mode_shape,
         randomization.transverse_mode_amplitude,
-    )  # fmt: skip
+    )
     axial = (
-        randomization.n_axial_modes, modes.axial_frequencies, modes.axial_mode_shape,
+        randomization.n_axial_modes,
+        modes.axial_frequencies,
+        modes.axial_mode_shape,
         randomization.axial_mode_amplitude,
-    )  # fmt: skip
+    )
     out = []
     for family in (transverse, transverse, axial):
         var, mean = variance(randomization.top_offset)
@@ -392,7 +413,7 @@ def _designs(
                 sensor_noise,
                 priors_x[axis],
                 priors_d[axis],
-            )  # fmt: skip
+            )
         )
     for axis in designs:
         if not axis.closed_loop_radius < 1.0:
@@ -455,9 +476,14 @@ class LQGController(BoundaryPolicy):
         self.n_elements = int(n_elements)
         self._posterior: dict[str, np.ndarray] = {}
         self.axes = _designs(
-            self.n_elements, self.control_dt, tuple(self.limits.vector()), self.weights, self.sensor_noise,
-            self.design, self.randomization,
-        )  # fmt: skip
+            self.n_elements,
+            self.control_dt,
+            tuple(self.limits.vector()),
+            self.weights,
+            self.sensor_noise,
+            self.design,
+            self.randomization,
+        )
 
     @classmethod
     def from_env(cls, env, **kwargs):

@@ -46,8 +46,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per figure (best is kept)")
     args = parser.parse_args()
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
-          f"multi-threaded kernel from {PARALLEL_THRESHOLD} envs")  # fmt: skip
+    print(
+        f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
+        f"multi-threaded kernel from {PARALLEL_THRESHOLD} envs"
+    )
     print(f"{'num_envs':>8} | {'numba node-upd/s':>16} | {'numpy node-upd/s':>16} | {'ratio':>6}")
     single = {}
     for num_envs in (1, 16, 256):
@@ -59,8 +61,10 @@ def main() -> None:
             rates[backend] = node_updates / seconds
             if num_envs == 1:
                 single[backend] = seconds
-        print(f"{num_envs:>8} | {rates['numba']:>16.3g} | {rates['numpy']:>16.3g} | "
-              f"{rates['numba'] / rates['numpy']:>5.1f}x")  # fmt: skip
+        print(
+            f"{num_envs:>8} | {rates['numba']:>16.3g} | {rates['numpy']:>16.3g} | "
+            f"{rates['numba'] / rates['numpy']:>5.1f}x"
+        )
     print(
         f"one riser advancing 0.1 s: numba {single['numba'] * 1e6:.1f} us, numpy {single['numpy'] * 1e6:.1f} us "
         f"({single['numpy'] / single['numba']:.1f}x)"

@@ -1,7 +1,7 @@
 """Regenerate the docs' generated blocks from the code, as Gymnasium generates its env pages:
 
     python docs/generate.py            # rewrite the blocks in place
-    python docs/generate.py --check    # exit 1 if a block is out of date (tests/test_docs.py)
+    python docs/generate.py --check    # exit 1 if a block is out of date (tests/project/test_docs.py)
 
 A block sits between ``<!-- generated:NAME -->`` and ``<!-- /generated:NAME -->``; everything
 outside the markers is written by hand. The blocks: the registered task ids, the env's

@@ -9,7 +9,7 @@ seeds: each seed's mean over the episodes is one sample (on the deterministic no
 episodes are all alike, so the seeds are the only source of spread); the per-seed means are
 listed beside it. Writes ``results/headline.md`` and ``results/headline.json``, and the
 README's headline table (between its ``headline:table`` markers) from the JSON: the README
-is never edited by hand there (``tests/test_results.py`` checks that the two agree).
+is never edited by hand there (``tests/project/test_results.py`` checks that the two agree).
 """
 
 from __future__ import annotations
@@ -105,8 +105,9 @@ def write_readme_table(headline: dict, readme: Path = ROOT / "README.md") -> Non
 def aggregate(eval_dir: Path) -> dict:
     rows = list(csv.DictReader(open(eval_dir / "episodes.csv")))
     reference = {int(r["seed"]): float(r["score"]) for r in rows if r["policy"] == "adaptive"}
-    groups: dict[str, dict] = defaultdict(lambda: {"score": [], "relative": [], "chattering": [], "diverged": 0,
-                                                   "per_seed": defaultdict(list)})  # fmt: skip
+    groups: dict[str, dict] = defaultdict(
+        lambda: {"score": [], "relative": [], "chattering": [], "diverged": 0, "per_seed": defaultdict(list)}
+    )
     for r in rows:
         name, train_seed = group_name(r["policy"])
         g = groups[name]

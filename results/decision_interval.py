@@ -46,8 +46,10 @@ def main(runs: list[str]) -> None:
         lines.append(f"| {Path(run).name} | {0.1 * repeat:.1f} s | " + " | ".join(cells) + " |")
     table = "\n".join(lines)
     out = ROOT / "results" / "diagnostics" / "decision_interval.md"
-    out.write_text(f"Mean score over {EPISODES} held-out episodes (seeds {SEED}-{SEED + EPISODES - 1}); "
-                   f"`python results/decision_interval.py {' '.join(runs)}`.\n\n{table}\n")  # fmt: skip
+    out.write_text(
+        f"Mean score over {EPISODES} held-out episodes (seeds {SEED}-{SEED + EPISODES - 1}); "
+        f"`python results/decision_interval.py {' '.join(runs)}`.\n\n{table}\n"
+    )
     print(table)
 
 

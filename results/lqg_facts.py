@@ -67,8 +67,10 @@ def main() -> None:
     lqg, pd = np.array([scores["lqg"][s] for s in seeds]), np.array([scores["pd"][s] for s in seeds])
     relative = lqg / pd - 1.0
     half = t_quantile_975(len(seeds) - 1) * relative.std(ddof=1) / np.sqrt(len(seeds))
-    print(f"random task, held-out seeds {seeds[0]}-{seeds[-1]}: LQG vs PD {100 * relative.mean():+.1f}% "
-          f"± {100 * half:.1f}% (paired), better on {(lqg < pd).sum()} of {len(seeds)}")  # fmt: skip
+    print(
+        f"random task, held-out seeds {seeds[0]}-{seeds[-1]}: LQG vs PD {100 * relative.mean():+.1f}% "
+        f"± {100 * half:.1f}% (paired), better on {(lqg < pd).sum()} of {len(seeds)}"
+    )
     zero = np.array([scores["zero"][s] for s in seeds])
     for name in ("adaptive", "adaptive_kf"):
         law = np.array([scores[name][s] for s in seeds])
@@ -99,8 +101,10 @@ def main() -> None:
         shares = heave_shares(("zero", "adaptive_kf"), losing)
         for k, s in enumerate(losing):
             heave_zero, (heave_kf, rate_kf) = shares["zero"][0][k], (v[k] for v in shares["adaptive_kf"])
-            print(f"seed {s}: heave displacement cost zero {heave_zero:.1f}, adaptive_kf {heave_kf:.1f}; "
-                  f"adaptive_kf rate cost {rate_kf:.1f}")  # fmt: skip
+            print(
+                f"seed {s}: heave displacement cost zero {heave_zero:.1f}, adaptive_kf {heave_kf:.1f}; "
+                f"adaptive_kf rate cost {rate_kf:.1f}"
+            )
 
 
 if __name__ == "__main__":

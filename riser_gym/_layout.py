@@ -33,8 +33,14 @@ def pack_row(params: RiserParams, vessel: VesselDisturbance, load: CurrentLoad, 
     """Write one env's parameters and disturbance coefficients into ``row``."""
     row[:] = 0.0
     row[[EI, EA, TENSION, RHO, DAMP_C, DAMP_A, MASS]] = (
-        params.EI, params.EA, params.T, params.rho, params.c, params.d_a, params.M,
-    )  # fmt: skip
+        params.EI,
+        params.EA,
+        params.T,
+        params.rho,
+        params.c,
+        params.d_a,
+        params.M,
+    )
     for axis, series in enumerate(vessel.axes):
         n = len(series.amplitudes)
         row[VESSEL_MEAN + axis] = series.mean
@@ -61,6 +67,6 @@ def nodal_lengths(n_elements: int, h: float) -> np.ndarray:
     return weights
 
 
-def load_profile(load: CurrentLoad, s: np.ndarray, l: float, h: float) -> np.ndarray:
+def load_profile(load: CurrentLoad, s: np.ndarray, l: float, h: float) -> np.ndarray:  # noqa: E741  (the paper's riser length l)
     """Nodal force per unit force coefficient, ``1/2 rho_w D U(s)^2`` times the nodal length."""
     return load.dynamic_pressure_profile(s, l) * nodal_lengths(len(s) - 1, h)

@@ -197,12 +197,12 @@ class CurrentLoad:
         """Vortex-shedding angular frequency ``w_v = 2 pi St U_mean / D`` [rad/s]."""
         return 2.0 * math.pi * self.strouhal * self.mean_speed / self.diameter
 
-    def speed_profile(self, s: np.ndarray, l: float) -> np.ndarray:
+    def speed_profile(self, s: np.ndarray, l: float) -> np.ndarray:  # noqa: E741  (the paper's riser length l)
         """Time-independent speed profile ``U_top (a + (1 - a) s / l)`` [m/s]."""
         s = np.asarray(s, dtype=float)
         return self.surface_speed * (self.shear_floor + (1.0 - self.shear_floor) * s / l)
 
-    def dynamic_pressure_profile(self, s: np.ndarray, l: float) -> np.ndarray:
+    def dynamic_pressure_profile(self, s: np.ndarray, l: float) -> np.ndarray:  # noqa: E741  (the paper's riser length l)
         """``1/2 rho_w D U(s)^2`` [N/m] per unit force coefficient, without modulation."""
         return 0.5 * self.water_density * self.diameter * self.speed_profile(s, l) ** 2
 
@@ -212,7 +212,7 @@ class CurrentLoad:
         g = (1.0 + self.modulation * np.sin(self.modulation_frequency * t)) ** 2
         return g, np.sin(self.shedding_frequency * t + self.lift_phase)
 
-    def __call__(self, s: np.ndarray, t: float, l: float) -> np.ndarray:
+    def __call__(self, s: np.ndarray, t: float, l: float) -> np.ndarray:  # noqa: E741  (the paper's riser length l)
         """Distributed load ``(f_p, f_q, f_r)(s, t)`` [N/m], shape ``(3, len(s))``."""
         g, lift = self.time_factors(t)
         q = self.dynamic_pressure_profile(s, l) * g

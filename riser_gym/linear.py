@@ -14,7 +14,7 @@ profile at its nominal speed, along that axis), also held. The matrices are cent
 differences of :class:`riser_gym.RiserSimulator` itself around rest, batched in one call, so
 they are the simulator's scheme and not a second discretisation of the PDE; at rest the scheme
 is linear up to terms of second order in the perturbation, which the central differences
-cancel. ``tests/test_lqg.py`` checks the model against the nonlinear simulator.
+cancel. ``tests/baselines/test_lqg.py`` checks the model against the nonlinear simulator.
 
 The full finite-difference state is kept (no modal reduction): with 100 elements an axis has
 200 states, small enough for the Riccati and Kalman equations (a few seconds), and nothing is
@@ -153,6 +153,6 @@ def linearize(
                 weights=weights,
                 h=sim.h,
                 control_dt=float(control_dt),
-            )  # fmt: skip
+            )
         )
     return tuple(models)

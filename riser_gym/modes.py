@@ -47,7 +47,7 @@ def _wavenumbers(params: RiserParams, omega: float) -> tuple[float, float]:
 def transverse_characteristic(params: RiserParams, omega: float) -> float:
     """The scaled characteristic function ``f(w)`` whose roots are the transverse frequencies."""
     alpha, beta = _wavenumbers(params, omega)
-    l, EI, M = params.l, params.EI, params.M
+    l, EI, M = params.l, params.EI, params.M  # noqa: E741  (the paper's riser length l)
     th = math.tanh(alpha * l)
     sb, cb = math.sin(beta * l), math.cos(beta * l)
     w2 = omega**2
@@ -92,7 +92,7 @@ def transverse_mode_shape(params: RiserParams, omega: float, s: np.ndarray) -> n
     """The transverse mode shape at frequency ``omega``, normalised to ``max |X| = 1``."""
     s = np.asarray(s, dtype=float)
     alpha, beta = _wavenumbers(params, omega)
-    l = params.l
+    l = params.l  # noqa: E741  (the paper's riser length l)
     ratio = beta**2 * math.sin(beta * l) / (alpha**2 * math.tanh(alpha * l))
     # sinh(alpha s) / cosh(alpha l), without overflow
     hyper = (np.exp(alpha * (s - l)) - np.exp(-alpha * (s + l))) / (1.0 + math.exp(-2.0 * alpha * l))
@@ -102,7 +102,7 @@ def transverse_mode_shape(params: RiserParams, omega: float, s: np.ndarray) -> n
 
 def axial_frequencies(params: RiserParams, n: int) -> np.ndarray:
     """The first ``n`` axial natural angular frequencies [rad/s]."""
-    l = params.l
+    l = params.l  # noqa: E741  (the paper's riser length l)
 
     def vessel_condition(gamma_l: float) -> float:
         return params.M * gamma_l * math.sin(gamma_l) - params.rho * l * math.cos(gamma_l)

@@ -27,7 +27,7 @@ class RiserParams:
         M: vessel mass [kg].
     """
 
-    l: float = 1000.0
+    l: float = 1000.0  # noqa: E741  (the paper's riser length l)
     EI: float = 1.5e7
     EA: float = 2.0e7
     T: float = 3.0e8

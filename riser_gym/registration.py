@@ -37,8 +37,12 @@ def register_envs() -> None:
     """Register every id of :data:`ENV_IDS` and :data:`RESIDUAL_ENV_IDS` (idempotent)."""
     for env_id, kwargs in RESIDUAL_ENV_IDS.items():
         if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point="baselines.residual:make_residual_env",
-                         max_episode_steps=MAX_EPISODE_STEPS, kwargs=dict(kwargs))  # fmt: skip
+            gym.register(
+                id=env_id,
+                entry_point="baselines.residual:make_residual_env",
+                max_episode_steps=MAX_EPISODE_STEPS,
+                kwargs=dict(kwargs),
+            )
     for env_id, kwargs in ENV_IDS.items():
         if env_id in gym.registry:
             continue

@@ -1,7 +1,7 @@
 # A tiny sweep to check the machinery end to end in about a minute on 2 cores:
 #   python sweep.py sweeps/tiny.yaml
 # Two residual trials (PPO, SAC), 256 steps each on 30-step episodes, with hyperparameters
-# that let both learn something in a few hundred steps (those of tests/test_agents.py).
+# that let both learn something in a few hundred steps (those of tests/agents/test_agents.py).
 name: tiny
 out: runs/sweeps/tiny
 grid:

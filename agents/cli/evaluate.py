@@ -92,16 +92,23 @@ def evaluate(args: argparse.Namespace) -> dict:
             metrics, trace = run_episodes(policy, venv, args.seed)
         except Exception as error:  # a model that fails to load: keep what was scored so far
             write_episodes(out / "episodes.csv", results, args.seed)
-            _fail(f"policy {name!r} failed ({type(error).__name__}: {error}); the {len(results)} policies scored "
-                  f"before it are in {out / 'episodes.csv'}")  # fmt: skip
+            _fail(
+                f"policy {name!r} failed ({type(error).__name__}: {error}); the {len(results)} policies scored "
+                f"before it are in {out / 'episodes.csv'}"
+            )
         venv.close()
         walls[name] = time.perf_counter() - start
         results[name], traces[name] = metrics, trace
         write_episodes(out / "episodes.csv", results, args.seed)  # as it goes
 
     reference = results[REFERENCE]["score"]
-    summary = {"env": args.env, "episodes": args.episodes, "seeds": [args.seed, args.seed + args.episodes - 1],
-               "env_kwargs": env_kwargs, "policies": {}}  # fmt: skip
+    summary = {
+        "env": args.env,
+        "episodes": args.episodes,
+        "seeds": [args.seed, args.seed + args.episodes - 1],
+        "env_kwargs": env_kwargs,
+        "policies": {},
+    }
     for name in names:
         entry = {metric: summarize(results[name][metric]) for metric in METRICS}
         entry["relative_score"] = summarize(results[name]["score"] / reference - 1.0)
@@ -156,8 +163,10 @@ def write_episodes(path: Path, results: dict, seed: int) -> None:
 def markdown_table(summary: dict) -> str:
     from agents.reporting import format_percent, format_stat
 
-    header = ("| policy | score (lower is better) | vs adaptive | RMS disp. [m] | max disp. [m] | max top angle [deg] "
-              "| control energy [N²s] | chattering [N/s] | diverged |")  # fmt: skip
+    header = (
+        "| policy | score (lower is better) | vs adaptive | RMS disp. [m] | max disp. [m] | max top angle [deg] "
+        "| control energy [N²s] | chattering [N/s] | diverged |"
+    )
     lines = [
         f"Env `{summary['env']}`, {summary['episodes']} episodes, seeds {summary['seeds'][0]}-{summary['seeds'][1]}; "
         "mean ± 95% CI half-width.",
@@ -168,8 +177,10 @@ def markdown_table(summary: dict) -> str:
     for name, e in summary["policies"].items():
         rel = e["relative_score"]
         rel_text = format_percent(rel["mean"], rel["ci95"]) if name != REFERENCE else "reference"
-        cells = [format_stat(e[m]) for m in ("rms_displacement", "max_displacement", "max_top_angle",
-                                               "control_energy", "chattering")]  # fmt: skip
+        cells = [
+            format_stat(e[m])
+            for m in ("rms_displacement", "max_displacement", "max_top_angle", "control_energy", "chattering")
+        ]
         diverged = int(round(e["diverged"]["mean"] * e["diverged"]["n"]))
         lines.append(f"| {name} | {format_stat(e['score'])} | {rel_text} | {' | '.join(cells)} | {diverged} |")
     return "\n".join(lines)

@@ -56,22 +56,46 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="residual size, a fraction of the force limits, in [0, 1] (default: per algorithm, agents/config.py)",
     )
-    parser.add_argument("--base", default="adaptive", choices=BASE_NAMES,
-                        help="the baseline the residual corrects (default: adaptive, the paper's law)")  # fmt: skip
-    parser.add_argument("--smoothing", type=float, default=0.0,
-                        help="low-pass factor in [0, 1) of the residual correction (default: 0, none)")  # fmt: skip
-    parser.add_argument("--normalize", action=argparse.BooleanOptionalAction, default=False,
-                        help="running normalisation of the agent's observations (default: off)")  # fmt: skip
-    parser.add_argument("--normalize-reward", action=argparse.BooleanOptionalAction, default=False,
-                        help="scale the reward by a running estimate of the return's std while training "
-                             "(VecNormalize); evaluation always scores the raw reward (default: off)")  # fmt: skip
-    parser.add_argument("--zero-init", action=argparse.BooleanOptionalAction, default=None,
-                        help="zero the action head, so that the untrained agent's action is 0: the base law for a "
-                             "residual agent, zero control (which never crashes) from scratch "
-                             "(default: on for residual agents, off from scratch)")  # fmt: skip
-    parser.add_argument("--action-repeat", type=int, default=1,
-                        help="control periods (0.1 s each) an action is held for by the agent while training; "
-                             "the score stays the 0.1 s task's (default: 1)")  # fmt: skip
+    parser.add_argument(
+        "--base",
+        default="adaptive",
+        choices=BASE_NAMES,
+        help="the baseline the residual corrects (default: adaptive, the paper's law)",
+    )
+    parser.add_argument(
+        "--smoothing",
+        type=float,
+        default=0.0,
+        help="low-pass factor in [0, 1) of the residual correction (default: 0, none)",
+    )
+    parser.add_argument(
+        "--normalize",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="running normalisation of the agent's observations (default: off)",
+    )
+    parser.add_argument(
+        "--normalize-reward",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="scale the reward by a running estimate of the return's std while training "
+        "(VecNormalize); evaluation always scores the raw reward (default: off)",
+    )
+    parser.add_argument(
+        "--zero-init",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="zero the action head, so that the untrained agent's action is 0: the base law for a "
+        "residual agent, zero control (which never crashes) from scratch "
+        "(default: on for residual agents, off from scratch)",
+    )
+    parser.add_argument(
+        "--action-repeat",
+        type=int,
+        default=1,
+        help="control periods (0.1 s each) an action is held for by the agent while training; "
+        "the score stays the 0.1 s task's (default: 1)",
+    )
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
@@ -91,9 +115,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
-    parser.add_argument("--force", action="store_true",
-                        help="start over in a run directory that holds a run: its run files (config, "
-                             "checkpoints, evaluations, models, logs) are deleted first")  # fmt: skip
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="start over in a run directory that holds a run: its run files (config, "
+        "checkpoints, evaluations, models, logs) are deleted first",
+    )
     return parser
 
 
@@ -135,8 +162,10 @@ def validate(args: argparse.Namespace) -> dict:
         (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
         (args.history >= 1, f"--history must be >= 1, got {args.history}"),
         (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
-        (args.action_repeat == 1 or not args.residual,
-         "--action-repeat needs --no-residual (a residual's base law acts every period)"),
+        (
+            args.action_repeat == 1 or not args.residual,
+            "--action-repeat needs --no-residual (a residual's base law acts every period)",
+        ),
         (args.eval_freq >= 1 and args.checkpoint_freq >= 1, "--eval-freq and --checkpoint-freq must be >= 1"),
         (args.eval_episodes >= 1, f"--eval-episodes must be >= 1, got {args.eval_episodes}"),
     ]
@@ -155,18 +184,29 @@ def validate(args: argparse.Namespace) -> dict:
     if (Path(out) / "config.json").exists() and not args.force:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
     return {
-        "algo": args.algo, "env": args.env, "residual": args.residual, "alpha": args.alpha,
-        "history": args.history, "normalize": args.normalize, "normalize_reward": args.normalize_reward,
+        "algo": args.algo,
+        "env": args.env,
+        "residual": args.residual,
+        "alpha": args.alpha,
+        "history": args.history,
+        "normalize": args.normalize,
+        "normalize_reward": args.normalize_reward,
         "action_repeat": args.action_repeat,
         "zero_init": args.residual if args.zero_init is None else args.zero_init,
-        "smoothing": args.smoothing, "base": args.base,
-        "timesteps": args.timesteps, "seed": args.seed,
+        "smoothing": args.smoothing,
+        "base": args.base,
+        "timesteps": args.timesteps,
+        "seed": args.seed,
         "n_envs": args.n_envs,
-        "out": out, "eval_freq": args.eval_freq, "eval_episodes": args.eval_episodes,
-        "eval_seed": args.eval_seed, "checkpoint_freq": args.checkpoint_freq,
-        "hyperparameters": hyperparameters, "env_kwargs": env_kwargs,
+        "out": out,
+        "eval_freq": args.eval_freq,
+        "eval_episodes": args.eval_episodes,
+        "eval_seed": args.eval_seed,
+        "checkpoint_freq": args.checkpoint_freq,
+        "hyperparameters": hyperparameters,
+        "env_kwargs": env_kwargs,
         "progress_bar": not args.no_progress,
-    }  # fmt: skip
+    }
 
 
 def versions() -> dict:
@@ -177,16 +217,26 @@ def versions() -> dict:
     import riser_gym
 
     return {
-        "riser_gym": riser_gym.__version__, "stable_baselines3": stable_baselines3.__version__,
-        "gymnasium": gymnasium.__version__, "torch": torch.__version__, "numpy": np.__version__,
+        "riser_gym": riser_gym.__version__,
+        "stable_baselines3": stable_baselines3.__version__,
+        "gymnasium": gymnasium.__version__,
+        "torch": torch.__version__,
+        "numpy": np.__version__,
         "python": sys.version.split()[0],
-    }  # fmt: skip
+    }
 
 
 #: What a run directory holds (``train``); ``--force`` deletes these and nothing else, so that a
 #: new run never inherits an old run's evaluations, best model or checkpoints.
-RUN_FILES = ("config.json", "evaluations.json", "summary.json", "best_model.zip", "final_model.zip",
-             "best_vecnormalize.pkl", "vecnormalize.pkl")  # fmt: skip
+RUN_FILES = (
+    "config.json",
+    "evaluations.json",
+    "summary.json",
+    "best_model.zip",
+    "final_model.zip",
+    "best_vecnormalize.pkl",
+    "vecnormalize.pkl",
+)
 RUN_DIRS = ("checkpoints", "tb")
 
 
@@ -237,8 +287,12 @@ class StopRequest:
             print(f"\n{signal.Signals(signum).name} again: exiting without a checkpoint", file=sys.stderr, flush=True)
             raise SystemExit(128 + signum)
         self.signum = signum
-        print(f"\n{signal.Signals(signum).name}: saving a checkpoint at the next rollout start, then exiting "
-              "(send it again to exit at once)", file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"\n{signal.Signals(signum).name}: saving a checkpoint at the next rollout start, then exiting "
+            "(send it again to exit at once)",
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def build(config: dict):
@@ -246,15 +300,30 @@ def build(config: dict):
     that SB3 or the env refuses fails here, before the run directory is touched."""
     from agents.factory import make_model, make_vec_env
 
-    venv = make_vec_env(config["env"], config["n_envs"], config["env_kwargs"], residual=config["residual"],
-                        alpha=config["alpha"], history=config["history"], normalize=config.get("normalize", False),
-                        normalize_reward=config.get("normalize_reward", False),
-                        action_repeat=config.get("action_repeat", 1), monitor=True,
-                        gamma=config["hyperparameters"].get("gamma", 0.99),
-                        smoothing=config.get("smoothing", 0.0), base=config.get("base", "adaptive"))  # fmt: skip
+    venv = make_vec_env(
+        config["env"],
+        config["n_envs"],
+        config["env_kwargs"],
+        residual=config["residual"],
+        alpha=config["alpha"],
+        history=config["history"],
+        normalize=config.get("normalize", False),
+        normalize_reward=config.get("normalize_reward", False),
+        action_repeat=config.get("action_repeat", 1),
+        monitor=True,
+        gamma=config["hyperparameters"].get("gamma", 0.99),
+        smoothing=config.get("smoothing", 0.0),
+        base=config.get("base", "adaptive"),
+    )
     zero_init = config.get("zero_init", config["residual"])
-    model = make_model(config["algo"], venv, config["hyperparameters"], config["seed"], str(Path(config["out"]) / "tb"),
-                       zero_init=zero_init)  # fmt: skip
+    model = make_model(
+        config["algo"],
+        venv,
+        config["hyperparameters"],
+        config["seed"],
+        str(Path(config["out"]) / "tb"),
+        zero_init=zero_init,
+    )
     venv.seed(config["seed"])
     return venv, model
 
@@ -266,8 +335,9 @@ def _restore(config: dict, run_dir: Path, checkpoint, venv):
     from agents.checkpoints import set_env_state
     from agents.factory import ALGORITHM_CLASSES
 
-    model = ALGORITHM_CLASSES[config["algo"]].load(checkpoint.part("model.zip"), env=venv, device="cpu",
-                                                   tensorboard_log=str(run_dir / "tb"), force_reset=False)  # fmt: skip
+    model = ALGORITHM_CLASSES[config["algo"]].load(
+        checkpoint.part("model.zip"), env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"), force_reset=False
+    )
     if checkpoint.has("replay_buffer.pkl"):
         model.load_replay_buffer(checkpoint.part("replay_buffer.pkl"))
     set_env_state(venv, pickle.loads(checkpoint.part("env.pkl").read_bytes()))
@@ -296,8 +366,9 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
         if not resume:
             if (run_dir / "config.json").exists():
                 if not force:
-                    raise RunExists(f"{run_dir} already holds a run: use --resume {run_dir} to continue it, "
-                                    "or --force to overwrite")  # fmt: skip
+                    raise RunExists(
+                        f"{run_dir} already holds a run: use --resume {run_dir} to continue it, or --force to overwrite"
+                    )
                 clear_run(run_dir)
             config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
             checkpoints.atomic_write_text(run_dir / "config.json", json.dumps(config, indent=1))
@@ -312,8 +383,10 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
             checkpoints.set_aside([path for path, _ in incomplete])
             old = sorted((run_dir / "checkpoints").glob("rl_model_*_steps.zip")) if checkpoint is None else []
             if old:
-                raise RunExists(f"{run_dir} has only checkpoints of an earlier train.py ({old[-1].name}), which "
-                                "cannot be resumed exactly: start over with --force")  # fmt: skip
+                raise RunExists(
+                    f"{run_dir} has only checkpoints of an earlier train.py ({old[-1].name}), which "
+                    "cannot be resumed exactly: start over with --force"
+                )
             if checkpoint is None:
                 print(f"no complete checkpoint in {run_dir}: starting from scratch")
             else:
@@ -326,11 +399,19 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
         start = time.perf_counter()
         with StopRequest() as stop:
             callback = RunCallback(config, run_dir, history, stop)
-            model.learn(total_timesteps=remaining, callback=callback, reset_num_timesteps=model.num_timesteps == 0,
-                        progress_bar=config["progress_bar"], tb_log_name="run")  # fmt: skip
+            model.learn(
+                total_timesteps=remaining,
+                callback=callback,
+                reset_num_timesteps=model.num_timesteps == 0,
+                progress_bar=config["progress_bar"],
+                tb_log_name="run",
+            )
         if callback.stopped:
-            print(f"stopped: checkpoint of step {callback.last_checkpoint} saved; continue with "
-                  f"python train.py --resume {run_dir}", file=sys.stderr)  # fmt: skip
+            print(
+                f"stopped: checkpoint of step {callback.last_checkpoint} saved; continue with "
+                f"python train.py --resume {run_dir}",
+                file=sys.stderr,
+            )
             raise SystemExit(128 + stop.signum)
         del model.train  # the callback's wrapper (an instance attribute)
         atomic_model_save(model, run_dir / "final_model.zip")
@@ -344,8 +425,10 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
     print(f"trained {model.num_timesteps} steps in {wall:.0f} s -> {run_dir}")
     if "last_evaluation" in summary:
         ev = summary["last_evaluation"]
-        print(f"last evaluation: score {ev['score']:.4g} (adaptive law {ev['adaptive_score']:.4g}, "
-              f"ratio {ev['relative']:.3f})")  # fmt: skip
+        print(
+            f"last evaluation: score {ev['score']:.4g} (adaptive law {ev['adaptive_score']:.4g}, "
+            f"ratio {ev['relative']:.3f})"
+        )
     return run_dir
 
 
@@ -388,8 +471,10 @@ def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
         elif dest in config and config[dest] != value:
             conflicts.append(f"{flag} {value} (the run has {config[dest]})")
     if conflicts:
-        raise ValueError(f"--resume {args.resume} keeps the run's settings (its config.json); these flags "
-                         f"contradict them: {'; '.join(conflicts)}")  # fmt: skip
+        raise ValueError(
+            f"--resume {args.resume} keeps the run's settings (its config.json); these flags "
+            f"contradict them: {'; '.join(conflicts)}"
+        )
     config["out"] = args.resume
     config["progress_bar"] = not args.no_progress
     return config

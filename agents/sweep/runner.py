@@ -24,7 +24,7 @@ from agents.sweep.summary import (
 )
 from agents.sweep.trials import evaluate_argv, expand_trials, sweep_out_dir, train_argv
 
-#: Test-only (tests/test_sweep.py): a trial directory holding this file has its training
+#: Test-only (tests/agents/test_sweep.py): a trial directory holding this file has its training
 #: process exit hard (``os._exit``) right after its first checkpoint, as a killed machine would;
 #: the file is deleted as it fires, so the retry runs normally.
 FAULT_FILE = ".test_exit_after_first_checkpoint"
@@ -60,9 +60,7 @@ def _run_logged(argv: list[str], log: Path, threads: int, run_dir: Path) -> None
                 process.wait()
     if code != 0:
         raise TrialError(
-            f"{argv[0]} exited with {code} (signal {-code})"
-            if code < 0
-            else f"{argv[0]} exited with {code}; see {log}"
+            f"{argv[0]} exited with {code} (signal {-code})" if code < 0 else f"{argv[0]} exited with {code}; see {log}"
         )
 
 

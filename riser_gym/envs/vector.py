@@ -134,8 +134,10 @@ class RiserVesselVectorEnv(VectorEnv):
     def step(self, actions):
         mode = self.autoreset_mode
         if mode == AutoresetMode.DISABLED and self._autoreset.any():
-            raise ValueError(f"envs {np.flatnonzero(self._autoreset).tolist()} have ended: with autoreset_mode "
-                             "DISABLED, reset them first (reset(options={'reset_mask': mask}))")  # fmt: skip
+            raise ValueError(
+                f"envs {np.flatnonzero(self._autoreset).tolist()} have ended: with autoreset_mode "
+                "DISABLED, reset them first (reset(options={'reset_mask': mask}))"
+            )
         skip = self._autoreset if mode == AutoresetMode.NEXT_STEP and self._autoreset.any() else None
         obs, reward, terminated, truncated, info = self.task.step(actions, self._generators, skip)
         if skip is not None:  # NEXT_STEP autoreset: these envs start over instead of stepping

@@ -99,8 +99,11 @@ def test_the_residual_env_passes_gymnasiums_checks_and_refuses_bad_kwargs():
     from baselines.residual import make_residual_env
 
     check_env(make_residual_env(alpha=0.2, base="lqg", smoothing=0.5), skip_render_check=True)
-    for kwargs, message in (({"alpha": 2.0}, "alpha must be"), ({"base": "nosuch"}, "base must be one of"),
-                            ({"smoothing": 1.0}, "smoothing must be")):  # fmt: skip
+    for kwargs, message in (
+        ({"alpha": 2.0}, "alpha must be"),
+        ({"base": "nosuch"}, "base must be one of"),
+        ({"smoothing": 1.0}, "smoothing must be"),
+    ):
         with pytest.raises(ValueError, match=message):
             gym.make("RiserVessel3DResidual-v1", **kwargs)
 
@@ -178,9 +181,28 @@ def _train(tmp_path, algo: str, *extra: str):
         "td3": ["learning_starts=64", "batch_size=64"],
     }[algo]
     out = tmp_path / algo
-    args = ["--algo", algo, "--timesteps", "256", "--n-envs", "2", "--out", str(out), "--eval-freq", "128",
-            "--eval-episodes", "2", "--checkpoint-freq", "128", "--no-progress",
-            "--env-kwargs", json.dumps(SHORT), "--hp", *hp, *extra]  # fmt: skip
+    args = [
+        "--algo",
+        algo,
+        "--timesteps",
+        "256",
+        "--n-envs",
+        "2",
+        "--out",
+        str(out),
+        "--eval-freq",
+        "128",
+        "--eval-episodes",
+        "2",
+        "--checkpoint-freq",
+        "128",
+        "--no-progress",
+        "--env-kwargs",
+        json.dumps(SHORT),
+        "--hp",
+        *hp,
+        *extra,
+    ]
     train.main(args)
     return out
 
@@ -247,8 +269,23 @@ def test_reward_normalisation_trains_on_scaled_rewards_and_evaluates_on_raw_ones
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     run = _train(tmp_path, "ppo")
     out = tmp_path / "eval"
-    evaluate.main(["--policies", "zero", "pd", "sgn", str(run), "--episodes", "2", "--seed", "1000",
-                   "--out", str(out), "--env-kwargs", json.dumps(SHORT)])  # fmt: skip
+    evaluate.main(
+        [
+            "--policies",
+            "zero",
+            "pd",
+            "sgn",
+            str(run),
+            "--episodes",
+            "2",
+            "--seed",
+            "1000",
+            "--out",
+            str(out),
+            "--env-kwargs",
+            json.dumps(SHORT),
+        ]
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["policies"]) == {"zero", "pd", "sgn", "adaptive", run.name}
     assert summary["policies"]["adaptive"]["relative_score"]["mean"] == 0.0
@@ -266,8 +303,9 @@ def test_evaluate_takes_a_model_zip_with_its_run_beside_it(tmp_path, capsys):
     run = _train(tmp_path, "ppo", "--normalize")
     out = tmp_path / "eval"
     common = ["--episodes", "2", "--seed", "1000", "--env-kwargs", json.dumps(SHORT), "--no-plots"]
-    evaluate.main(["--policies", str(run / "final_model.zip"), str(run / "best_model.zip"), str(run), *common,
-                   "--out", str(out)])  # fmt: skip
+    evaluate.main(
+        ["--policies", str(run / "final_model.zip"), str(run / "best_model.zip"), str(run), *common, "--out", str(out)]
+    )
     summary = json.loads((out / "summary.json").read_text())["policies"]
     assert set(summary) == {f"{run.name}/final_model", f"{run.name}/best_model", run.name, "adaptive"}
     assert summary[f"{run.name}/best_model"]["score"] == summary[run.name]["score"]  # a run directory: its best
@@ -276,9 +314,11 @@ def test_evaluate_takes_a_model_zip_with_its_run_beside_it(tmp_path, capsys):
     loose = tmp_path / "loose"
     loose.mkdir()
     (loose / "model.zip").write_bytes((run / "final_model.zip").read_bytes())
-    for policy, message in ((run / "final_model.zip", "its statistics vecnormalize.pkl must be beside it"),
-                            (loose / "model.zip", "needs the config.json of its run beside it"),
-                            (tmp_path / "nosuch.zip", "no model zip")):  # fmt: skip
+    for policy, message in (
+        (run / "final_model.zip", "its statistics vecnormalize.pkl must be beside it"),
+        (loose / "model.zip", "needs the config.json of its run beside it"),
+        (tmp_path / "nosuch.zip", "no model zip"),
+    ):
         with pytest.raises(SystemExit):
             evaluate.main(["--policies", str(policy), *common, "--out", str(tmp_path / "eval2")])
         assert message in capsys.readouterr().err
@@ -381,9 +421,32 @@ def test_force_starts_over_without_the_old_runs_files(tmp_path):
     old = sorted(p.name for p in (out / "checkpoints").iterdir())
     (out / "checkpoints" / "step_000000099999").mkdir()
     # a shorter run with --force: nothing of the old run may survive into the new one
-    train.main(["--algo", "ppo", "--timesteps", "128", "--n-envs", "2", "--out", str(out), "--eval-freq", "128",
-                "--eval-episodes", "2", "--checkpoint-freq", "128", "--no-progress", "--force",
-                "--env-kwargs", json.dumps(SHORT), "--hp", "n_steps=64", "batch_size=64", "n_epochs=2"])  # fmt: skip
+    train.main(
+        [
+            "--algo",
+            "ppo",
+            "--timesteps",
+            "128",
+            "--n-envs",
+            "2",
+            "--out",
+            str(out),
+            "--eval-freq",
+            "128",
+            "--eval-episodes",
+            "2",
+            "--checkpoint-freq",
+            "128",
+            "--no-progress",
+            "--force",
+            "--env-kwargs",
+            json.dumps(SHORT),
+            "--hp",
+            "n_steps=64",
+            "batch_size=64",
+            "n_epochs=2",
+        ]
+    )
     evaluations = json.loads((out / "evaluations.json").read_text())
     assert [e["timesteps"] for e in evaluations] == [128]
     assert old == ["step_000000000128"]

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_a_non_editable_install_runs_the_tiny_sweep(tmp_path):
@@ -26,25 +26,48 @@ def test_a_non_editable_install_runs_the_tiny_sweep(tmp_path):
     for package in ("riser_gym", "baselines", "agents"):
         shutil.copytree(ROOT / package, source / package, ignore=shutil.ignore_patterns("__pycache__"))
     target = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(source)],
-                   check=True, cwd=tmp_path)  # fmt: skip
+    subprocess.run(
+        [sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target), str(source)],
+        check=True,
+        cwd=tmp_path,
+    )
     assert (target / "bin" / "riser-train").is_file() and (target / "bin" / "riser-evaluate").is_file()
     env = dict(os.environ, PYTHONPATH=str(target), OMP_NUM_THREADS="1")
-    where = subprocess.run([sys.executable, "-c", "import agents, riser_gym, baselines; print(agents.__file__, "
-                            "riser_gym.__file__, baselines.__file__)"], cwd=tmp_path, env=env, check=True,
-                           capture_output=True, text=True).stdout.split()  # fmt: skip
+    where = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import agents, riser_gym, baselines; print(agents.__file__, riser_gym.__file__, baselines.__file__)",
+        ],
+        cwd=tmp_path,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.split()
     assert all(path.startswith(str(target)) for path in where), where  # the installed copy, not the checkout
     spec = tmp_path / "tiny.yaml"
     shutil.copy(ROOT / "sweeps" / "tiny.yaml", spec)
-    run = subprocess.run([str(target / "bin" / "riser-sweep"), str(spec), "--out", "sweep", "--num-cpus", "2"],
-                         cwd=tmp_path, env=env, capture_output=True, text=True)  # fmt: skip
+    run = subprocess.run(
+        [str(target / "bin" / "riser-sweep"), str(spec), "--out", "sweep", "--num-cpus", "2"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     for trial in ("ppo", "sac"):
         summary = json.loads((tmp_path / "sweep" / trial / "eval" / "summary.json").read_text())
         assert set(summary["policies"]) == {"zero", "pd", "sgn", "adaptive", trial}
         assert json.loads((tmp_path / "sweep" / trial / "summary.json").read_text())["timesteps"] == 256
-    help_text = subprocess.run([str(target / "bin" / "riser-train"), "--help"], cwd=tmp_path, env=env,
-                               capture_output=True, text=True, check=True).stdout  # fmt: skip
+    help_text = subprocess.run(
+        [str(target / "bin" / "riser-train"), "--help"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert "--resume" in help_text
 
 

@@ -23,14 +23,38 @@ from agents import checkpoints
 from agents.checkpoints import RunLocked, newest_complete, run_lock, verify, write_checkpoint
 from agents.cli import evaluate, train
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 #: PPO on the random task with everything that carries state across a resume: observation and
 #: reward normalisation, gSDE resampled within rollouts, episodes of 50 steps (so that resets,
 #: and the random plants they draw, happen while training), evaluations on a grid.
-RUN = ["--algo", "ppo", "--no-residual", "--env", "RiserVessel3DRandom-v1", "--normalize", "--normalize-reward",
-       "--timesteps", "6144", "--n-envs", "4", "--eval-freq", "1536", "--eval-episodes", "2",
-       "--checkpoint-freq", "128", "--env-kwargs", '{"max_episode_steps": 50}', "--no-progress",
-       "--hp", "n_steps=32", "batch_size=64", "n_epochs=2", "sde_sample_freq=4", "net_arch=16,16"]  # fmt: skip
+RUN = [
+    "--algo",
+    "ppo",
+    "--no-residual",
+    "--env",
+    "RiserVessel3DRandom-v1",
+    "--normalize",
+    "--normalize-reward",
+    "--timesteps",
+    "6144",
+    "--n-envs",
+    "4",
+    "--eval-freq",
+    "1536",
+    "--eval-episodes",
+    "2",
+    "--checkpoint-freq",
+    "128",
+    "--env-kwargs",
+    '{"max_episode_steps": 50}',
+    "--no-progress",
+    "--hp",
+    "n_steps=32",
+    "batch_size=64",
+    "n_epochs=2",
+    "sde_sample_freq=4",
+    "net_arch=16,16",
+]
 ENV = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", NUMBA_NUM_THREADS="1")
 
 
@@ -75,8 +99,14 @@ def _wait_for_checkpoint(run_dir: Path, after: int, process: subprocess.Popen, t
 
 
 def _start(*args: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "train.py", *args], cwd=ROOT, env=ENV, stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    return subprocess.Popen(
+        [sys.executable, "train.py", *args],
+        cwd=ROOT,
+        env=ENV,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
 
 
 def test_a_run_killed_again_and_again_ends_with_the_uninterrupted_model(uninterrupted, tmp_path):
@@ -166,8 +196,10 @@ def test_checkpoints_are_complete_or_set_aside_and_never_unpickled_to_check(tmp_
     marker = tmp_path / "unpickled"
     monkeypatch.setenv("RISER_FAULT_MARKER", str(marker))
     folder = tmp_path / "checkpoints"
-    parts = {"model.zip": lambda p: p.write_bytes(b"z" * 1000),
-             "buffer.pkl": lambda p: p.write_bytes(pickle.dumps(_Payload()))}  # fmt: skip
+    parts = {
+        "model.zip": lambda p: p.write_bytes(b"z" * 1000),
+        "buffer.pkl": lambda p: p.write_bytes(pickle.dumps(_Payload())),
+    }
     for steps in (100, 200, 300):
         write_checkpoint(folder, steps, parts, keep=2)
     assert sorted(p.name for p in folder.iterdir()) == ["step_000000000200", "step_000000000300"]  # keep=2
@@ -179,7 +211,9 @@ def test_checkpoints_are_complete_or_set_aside_and_never_unpickled_to_check(tmp_
     assert newest.steps == 200
     size = len(pickle.dumps(_Payload()))
     assert sorted(reason for _, reason in incomplete) == [
-        f"buffer.pkl is 2 bytes, the manifest says {size}", "cut short while being written"]  # fmt: skip
+        f"buffer.pkl is 2 bytes, the manifest says {size}",
+        "cut short while being written",
+    ]
     moved = checkpoints.set_aside([path for path, _ in incomplete])
     assert all(p.parent.name == "broken" for p in moved)
     damaged = newest.part("model.zip")

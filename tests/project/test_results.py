@@ -12,7 +12,7 @@ import pytest
 
 import riser_gym  # noqa: F401  (registers the ids)
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _script(name: str):

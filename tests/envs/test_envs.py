@@ -145,8 +145,9 @@ def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs, 
     random_task = env_id == "RiserVessel3DRandom-v1"
     kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if random_task else 50.0)
     native = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=mode, **kwargs)  # a kwarg: a custom env
-    sync = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode},
-                        **kwargs)  # fmt: skip
+    sync = gym.make_vec(
+        env_id, num_envs=num_envs, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}, **kwargs
+    )
     assert isinstance(native, RiserVesselVectorEnv) and isinstance(sync, gym.vector.SyncVectorEnv)
     assert native.autoreset_mode == mode == native.metadata["autoreset_mode"] == sync.metadata["autoreset_mode"]
     keys = list(VECTOR_INFO_KEYS) + ["_" + k for k in VECTOR_INFO_KEYS]

@@ -72,7 +72,7 @@ def test_estimate_stays_inside_projection_bounds():
 
 # ---------------------------------------------------------------------- one step by hand
 def test_one_adaptive_step_against_hand_computed_values():
-    k, l = 1e-4, 1000.0
+    k, l = 1e-4, 1000.0  # noqa: E741  (the paper's riser length l)
     gains = AdaptiveGains(mass_initial=5.0e6, disturbance_initial=2.0e4)
     controller = AdaptiveRobustController(gains)
     vel = [0.3, -0.2, 0.05]

@@ -20,23 +20,32 @@ from agents.checkpoints import find_checkpoints  # noqa: E402
 from agents.cli import train  # noqa: E402
 from agents.sweep.runner import FAULT_FILE  # noqa: E402
 
-SWEEPS = Path(__file__).resolve().parents[1] / "sweeps"
+SWEEPS = Path(__file__).resolve().parents[2] / "sweeps"
 
 
 def _spec(name: str, **extra) -> dict:
-    """Two residual trials of 256 steps on 30-step episodes (tests/test_agents.py's fast settings)."""
+    """Two residual trials of 256 steps on 30-step episodes (tests/agents/test_agents.py's fast settings)."""
     spec = {
         "name": name,
         "grid": {"algo": ["ppo", "sac"]},
         "train": {
-            "env": "RiserVessel3D-v1", "residual": True, "seed": 0, "timesteps": 256, "n_envs": 2,
-            "eval_freq": 128, "eval_episodes": 2, "checkpoint_freq": 128, "env_kwargs": {"max_episode_steps": 30},
-            "hp": {"ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 2},
-                   "sac": {"learning_starts": 64, "batch_size": 64, "buffer_size": 2000}},
+            "env": "RiserVessel3D-v1",
+            "residual": True,
+            "seed": 0,
+            "timesteps": 256,
+            "n_envs": 2,
+            "eval_freq": 128,
+            "eval_episodes": 2,
+            "checkpoint_freq": 128,
+            "env_kwargs": {"max_episode_steps": 30},
+            "hp": {
+                "ppo": {"n_steps": 64, "batch_size": 64, "n_epochs": 2},
+                "sac": {"learning_starts": 64, "batch_size": 64, "buffer_size": 2000},
+            },
         },
         "evaluate": {"policies": ["zero", "adaptive"], "episodes": 2, "seed": 20000, "no_plots": True},
         "ray": {"cpus_per_trial": 1, "max_retries": 1},
-    }  # fmt: skip
+    }
     spec.update(extra)
     sweep.check_spec(spec)
     return spec
@@ -72,17 +81,31 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
     assert len(trials) == 2 * 2 * 2 * 3
     names = [t["name"] for t in trials]
     assert len(set(names)) == len(names)
-    assert names[:4] == ["RiserVessel3D-v1_ppo_plain_s0", "RiserVessel3D-v1_ppo_plain_s1",
-                         "RiserVessel3D-v1_ppo_plain_s2", "RiserVessel3D-v1_ppo_residual_s0"]  # fmt: skip
+    assert names[:4] == [
+        "RiserVessel3D-v1_ppo_plain_s0",
+        "RiserVessel3D-v1_ppo_plain_s1",
+        "RiserVessel3D-v1_ppo_plain_s2",
+        "RiserVessel3D-v1_ppo_residual_s0",
+    ]
     assert names == [t["name"] for t in sweep.expand_trials(results, "/tmp/never")]  # deterministic
     last = trials[-1]
     assert last["dir"] == "/tmp/never/RiserVessel3DRandom-v1_sac_residual_s2"
-    assert last["evaluate"] == {"policies": ["zero", "pd", "sgn", "adaptive", "adaptive_pd"], "episodes": 20,
-                                "seed": 20000,
-                                "no_plots": False, "env_kwargs": {}}  # fmt: skip
+    assert last["evaluate"] == {
+        "policies": ["zero", "pd", "sgn", "adaptive", "adaptive_pd"],
+        "episodes": 20,
+        "seed": 20000,
+        "no_plots": False,
+        "env_kwargs": {},
+    }
     args = train.parse_args(sweep.train_argv(last["train"], last["hp"], Path(last["dir"])))
     assert (args.algo, args.env, args.residual, args.seed, args.timesteps, args.n_envs) == (
-        "sac", "RiserVessel3DRandom-v1", True, 2, 50_000, 8)  # fmt: skip
+        "sac",
+        "RiserVessel3DRandom-v1",
+        True,
+        2,
+        50_000,
+        8,
+    )
     for name in (
         "tiny.yaml",
         "residual_search.yaml",
@@ -118,10 +141,17 @@ def test_bad_sweep_files_fail_before_any_work(tmp_path, change, message):
 
 
 def test_the_package_does_not_import_ray_or_yaml():
-    code = ("import sys, riser_gym, baselines, agents, agents.factory, train, evaluate; "
-            "print(sorted({'ray', 'yaml'} & set(sys.modules)))")  # fmt: skip
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         cwd=Path(__file__).resolve().parents[1])  # fmt: skip
+    code = (
+        "import sys, riser_gym, baselines, agents, agents.factory, train, evaluate; "
+        "print(sorted({'ray', 'yaml'} & set(sys.modules)))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=Path(__file__).resolve().parents[2],
+    )
     assert out.stdout.strip() == "[]"
 
 

@@ -180,14 +180,16 @@ def test_first_mode_period_in_time_domain():
 def test_swapping_p_and_q_swaps_the_solution():
     params = RiserParams()
     vessel = VesselDisturbance(
-        p=SineSeries(1e5, (2e4, 1e4), (0.7, 0.5)), q=SineSeries(-5e4, (3e4,), (0.9,), (0.4,)),
+        p=SineSeries(1e5, (2e4, 1e4), (0.7, 0.5)),
+        q=SineSeries(-5e4, (3e4,), (0.9,), (0.4,)),
         r=SineSeries(3e4, (2e3,), (0.5,)),
-    )  # fmt: skip
+    )
     load = CurrentLoad(surface_speed=1.3, heading=0.3, lift_phase=0.2)
     mirrored_vessel = VesselDisturbance(p=vessel.q, q=vessel.p, r=vessel.r)
     mirrored_load = CurrentLoad(surface_speed=1.3, heading=math.pi / 2 - 0.3, lift_phase=0.2 + math.pi)
-    sim = RiserSimulator(params, num_envs=2, vessel_disturbance=[vessel, mirrored_vessel],
-                         distributed_load=[load, mirrored_load])  # fmt: skip
+    sim = RiserSimulator(
+        params, num_envs=2, vessel_disturbance=[vessel, mirrored_vessel], distributed_load=[load, mirrored_load]
+    )
     shape = smooth_initial_shape(params, sim.s, amplitude=5.0)
     sim.reset(displacement=np.stack([shape, shape[[1, 0, 2]]]))
     force = np.array([[2e5, -1e5, 3e4], [-1e5, 2e5, 3e4]])
@@ -211,8 +213,9 @@ def _mixed_batch_setup(num_envs: int):
 def test_batch_equals_envs_run_one_by_one(num_envs):
     params, loads, vessels, forces = _mixed_batch_setup(num_envs)
     batch = RiserSimulator(params, num_envs=num_envs, vessel_disturbance=vessels, distributed_load=loads)
-    singles = [RiserSimulator(params[k], vessel_disturbance=vessels[k], distributed_load=loads[k])
-               for k in range(num_envs)]  # fmt: skip
+    singles = [
+        RiserSimulator(params[k], vessel_disturbance=vessels[k], distributed_load=loads[k]) for k in range(num_envs)
+    ]
     for _ in range(20):
         batch.advance(forces, 0.1)
         for k, sim in enumerate(singles):

@@ -1,0 +1,46 @@
+"""The one validation helper for numbers: a clear ``ValueError`` that names the parameter and
+its allowed range (bools are refused as numbers, NaN and inf as finite ones)."""
+
+from __future__ import annotations
+
+import math
+from numbers import Integral, Real
+
+__all__ = ["check_integer", "check_number"]
+
+
+def check_integer(name: str, value, minimum: int | None = None) -> int:
+    """``value`` as an ``int``, if it is an integer ``>= minimum``."""
+    if isinstance(value, bool) or not isinstance(value, Integral) or (minimum is not None and value < minimum):
+        allowed = "an integer" if minimum is None else f"an integer >= {minimum}"
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+    return int(value)
+
+
+def check_number(
+    name: str,
+    value,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> float:
+    """``value`` as a ``float``, if it is a finite real number in the range given: ``[low, high]``,
+    with ``low_open`` / ``high_open`` excluding an end (either end may be absent)."""
+    ok = not isinstance(value, bool) and isinstance(value, Real) and math.isfinite(value)
+    if ok and low is not None:
+        ok = value > low if low_open else value >= low
+    if ok and high is not None:
+        ok = value < high if high_open else value <= high
+    if not ok:
+        if low is not None and high is not None:
+            allowed = f"a finite number in {'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        elif low is not None:
+            allowed = f"a finite number {'>' if low_open else '>='} {low:g}"
+        elif high is not None:
+            allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
+        else:
+            allowed = "a finite number"
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+    return float(value)
