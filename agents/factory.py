@@ -17,6 +17,7 @@ from baselines.adaptive_pd import AdaptivePDController
 from baselines.classical import PDController, ZeroController
 from baselines.estimated_rates import AdaptiveKFController, PDKFController, SgnKFController
 from baselines.lqg import LQGController
+from riser_gym.checks import check_integer
 
 __all__ = [
     "ALGORITHM_CLASSES",
@@ -94,8 +95,7 @@ def make_vec_env(
         raise ValueError(
             f"action_repeat must be 1 for a residual agent (its base law acts every period), got {action_repeat}"
         )
-    if isinstance(history, bool) or not isinstance(history, int) or history < 1:
-        raise ValueError(f"history must be an integer >= 1, got {history!r}")
+    check_integer("history", history, 1)
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))
     if monitor:
         venv = VecMonitor(venv)
@@ -120,8 +120,7 @@ class ActionRepeatPolicy:
     the training adapter did (SB3's ``predict`` protocol, per env of a batch)."""
 
     def __init__(self, model, repeat: int) -> None:
-        if isinstance(repeat, bool) or not isinstance(repeat, int) or repeat < 1:
-            raise ValueError(f"action_repeat must be an integer >= 1, got {repeat!r}")
+        check_integer("action_repeat", repeat, 1)
         self.model, self.repeat = model, repeat
         self._actions: np.ndarray | None = None
         self._age = np.zeros(0, dtype=np.int64)

@@ -55,6 +55,7 @@ import numpy as np
 from baselines.base import BoundaryPolicy, check_non_negative, check_positive, env_config
 from baselines.classical import task_preset
 from riser_gym import modes
+from riser_gym.checks import check_integer
 from riser_gym.linear import AxisModel, linearize
 from riser_gym.measurements import ForceLimits, ObservationScales
 from riser_gym.params import RiserParams
@@ -456,8 +457,7 @@ class LQGController(BoundaryPolicy):
         self.design = LQG_PRESETS["nominal"] if design is None else design
         if not isinstance(self.design, LQGDesign):
             raise ValueError(f"LQGController.design must be an LQGDesign, got {type(self.design).__name__}")
-        if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or n_elements < 4:
-            raise ValueError(f"LQGController.n_elements must be an integer >= 4, got {n_elements!r}")
+        check_integer("LQGController.n_elements", n_elements, 4)
         weights = tuple(weights)
         if len(weights) != 3:
             raise ValueError(f"LQGController.weights must be (displacement, effort, rate), got {weights!r}")

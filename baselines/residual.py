@@ -24,6 +24,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from riser_gym.checks import check_number
+
 __all__ = ["BASE_LAWS", "ResidualCore", "ResidualWrapper", "base_law", "make_residual_env"]
 
 #: The base laws by name (``evaluate.py``'s names) and where they live.
@@ -54,10 +56,8 @@ class ResidualCore:
     """The residual arithmetic for a batch of ``num_envs`` (see the module docstring)."""
 
     def __init__(self, base, alpha: float, smoothing: float, num_envs: int) -> None:
-        if isinstance(alpha, bool) or not isinstance(alpha, (int, float)) or not 0.0 <= alpha <= 1.0:
-            raise ValueError(f"alpha must be a number in [0, 1], got {alpha!r}")
-        if isinstance(smoothing, bool) or not isinstance(smoothing, (int, float)) or not 0.0 <= smoothing < 1.0:
-            raise ValueError(f"smoothing must be a number in [0, 1), got {smoothing!r}")
+        check_number("alpha", alpha, 0.0, 1.0)
+        check_number("smoothing", smoothing, 0.0, 1.0, high_open=True)
         self.base, self.alpha, self.smoothing, self.num_envs = base, float(alpha), float(smoothing), num_envs
         self.base_action = np.zeros((num_envs, 3), dtype=np.float32)
         self.correction = np.zeros((num_envs, 3))

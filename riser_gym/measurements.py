@@ -20,10 +20,11 @@ Actions in ``[-1, 1]^3`` map to forces by per-axis limits (:class:`ForceLimits`)
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from riser_gym.checks import check_number
 
 __all__ = [
     "MEASUREMENT_FIELDS",
@@ -41,9 +42,7 @@ OBSERVATION_SIZE = 3 * len(MEASUREMENT_FIELDS)
 
 
 def _positive(owner: str, name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{owner}.{name} must be a positive finite number, got {value!r}")
-    return float(value)
+    return check_number(f"{owner}.{name}", value, 0.0, low_open=True)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ import numpy as np
 
 from riser_gym import _layout as L
 from riser_gym import reference
+from riser_gym.checks import check_integer, check_number
 from riser_gym.disturbances import (
     CurrentLoad,
     VesselDisturbance,
@@ -111,10 +112,8 @@ class RiserSimulator:
         distributed_load: str | CurrentLoad | Sequence = "current",
         backend: str = "numba",
     ) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
-        if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or n_elements < 4:
-            raise ValueError(f"n_elements must be an integer >= 4, got {n_elements!r}")
+        check_integer("num_envs", num_envs, 1)
+        check_integer("n_elements", n_elements, 4)
         if backend not in ("numba", "numpy"):
             raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
         self.num_envs = int(num_envs)
@@ -134,8 +133,7 @@ class RiserSimulator:
         if dt is None:
             dt = DT_QUANTUM / math.ceil(DT_QUANTUM / (DT_SAFETY * bound))
         else:
-            if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not math.isfinite(dt) or dt <= 0:
-                raise ValueError(f"dt must be a positive finite number of seconds, got {dt!r}")
+            check_number("dt [s]", dt, 0.0, low_open=True)
             if dt > MAX_DT_FRACTION * bound:
                 raise ValueError(
                     f"dt={dt} s is above {MAX_DT_FRACTION} x the stability bound {bound:.6g} s for n_elements="

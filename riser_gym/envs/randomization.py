@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from riser_gym import modes
+from riser_gym.checks import check_integer
 from riser_gym.disturbances import CurrentLoad, SineSeries, VesselDisturbance
 from riser_gym.params import RiserParams
 
@@ -95,8 +96,7 @@ class DomainRandomization:
         for name in self.__dataclass_fields__:
             if name.startswith("n_"):
                 value = getattr(self, name)
-                if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                    raise ValueError(f"DomainRandomization.{name} must be an integer >= 1, got {value!r}")
+                check_integer(f"DomainRandomization.{name}", value, 1)
                 continue
             bounds = _interval(name, getattr(self, name), positive=name in self._POSITIVE)
             object.__setattr__(self, name, bounds)

@@ -26,6 +26,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
+from riser_gym.checks import check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 from riser_gym.envs.vector import seeded_generators
@@ -52,10 +53,8 @@ class RiserVesselSB3VecEnv(VecEnv):
         action_repeat: int = 1,
         **task_kwargs: Any,
     ) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
-        if isinstance(action_repeat, bool) or not isinstance(action_repeat, (int, np.integer)) or action_repeat < 1:
-            raise ValueError(f"action_repeat must be an integer >= 1, got {action_repeat!r}")
+        check_integer("num_envs", num_envs, 1)
+        check_integer("action_repeat", action_repeat, 1)
         self.action_repeat = int(action_repeat)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")

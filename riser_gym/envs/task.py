@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from riser_gym.checks import check_integer, check_number
 from riser_gym.disturbances import resolve_distributed_load, resolve_vessel_disturbance
 from riser_gym.envs import _boundary
 from riser_gym.envs.randomization import DomainRandomization
@@ -79,13 +80,9 @@ OBSERVATION_BOUND = 100.0
 
 
 def _number(name: str, value, *, low: float = 0.0, strict: bool = True, integer: bool = False):
-    ok_type = (int, np.integer) if integer else (int, float, np.integer, np.floating)
-    if isinstance(value, bool) or not isinstance(value, ok_type) or not math.isfinite(value):
-        kind = "an integer" if integer else "a finite number"
-        raise ValueError(f"{name} must be {kind}, got {value!r}")
-    if (value <= low) if strict else (value < low):
-        raise ValueError(f"{name} must be {'>' if strict else '>='} {low}, got {value!r}")
-    return int(value) if integer else float(value)
+    if integer:
+        return check_integer(name, value, math.floor(low) + 1 if strict else math.ceil(low))
+    return check_number(name, value, low, low_open=strict)
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from riser_gym.checks import check_integer
 from riser_gym.envs.riser_env import RiserVesselEnv, action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 
@@ -83,8 +84,7 @@ class RiserVesselVectorEnv(VectorEnv):
             allowed = [mode.value for mode in AutoresetMode]
             message = f"autoreset_mode must be an AutoresetMode or one of {allowed}, got {autoreset_mode!r}"
             raise ValueError(message) from None
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        check_integer("num_envs", num_envs, 1)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         self.num_envs = int(num_envs)
