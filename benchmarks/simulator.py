@@ -1,6 +1,8 @@
-"""Simulator speed: the numba kernel against the plain-numpy reference, side by side.
+"""Simulator speed: the numba kernel against the plain-numpy reference, side by side, then the
+torch backend (on the device it prints) at batches of 1, 256 and 4096 with the cost of one
+backward pass relative to the forward one.
 
-    python benchmarks/simulator.py [--repeats 5]
+    python benchmarks/simulator.py [--repeats 5] [--no-torch]
 
 Prints node-updates per second (num_envs x nodes x internal steps / s) for batches of 1, 16
 and 256 risers, and the microseconds one riser takes to advance 0.1 s at the default grid
@@ -45,6 +47,7 @@ def best_seconds_per_advance(sim: RiserSimulator, repeats: int, min_time: float 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=5, help="timed runs per figure (best is kept)")
+    parser.add_argument("--no-torch", action="store_true", help="skip the torch backend's rows")
     args = parser.parse_args()
     print(
         f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
@@ -69,6 +72,57 @@ def main() -> None:
         f"one riser advancing 0.1 s: numba {single['numba'] * 1e6:.1f} us, numpy {single['numpy'] * 1e6:.1f} us "
         f"({single['numpy'] / single['numba']:.1f}x)"
     )
+    if not args.no_torch:
+        torch_rows(args.repeats)
+
+
+def torch_rows(repeats: int) -> None:
+    """The torch backend's forward rate next to numba's, and backward / forward time."""
+    import torch
+
+    from riser_gym import torch_backend
+
+    device = "cuda" if torch.cuda.is_available() else "cpu"
+    print(f"\ntorch {torch.__version__} on {device} ({torch.get_num_threads()} threads), float64; 0.1 s = 10 steps")
+    print(
+        f"{'num_envs':>8} | {'torch node-upd/s':>16} | {'numba node-upd/s':>16} | {'numba/torch':>11} | "
+        f"{'backward/forward':>16}"
+    )
+    for num_envs in (1, 256, 4096):
+        sim = RiserSimulator(num_envs=num_envs)
+        sim.reset(displacement=sim.paper_initial_displacement())
+        numba_rate = num_envs * (sim.n_elements + 1) * sim.steps_for(0.1) / best_seconds_per_advance(sim, repeats)
+        state = torch_backend.state_of(sim, device)
+        steps = sim.steps_for(0.1)
+        forward, backward = np.inf, np.inf
+        for _ in range(max(1, repeats)):
+            control = torch.zeros((num_envs, 3), dtype=torch.float64, device=device, requires_grad=True)
+            start = time.perf_counter()
+            x, v, _, _ = torch_backend.advance(
+                state["x"],
+                state["v"],
+                state["force"],
+                state["steps"],
+                state["rows"],
+                state["profile"],
+                control,
+                steps,
+                state["dt"],
+                state["h"],
+            )
+            loss = (x[:, :, -1] ** 2).sum()
+            if device == "cuda":
+                torch.cuda.synchronize()
+            middle = time.perf_counter()
+            loss.backward()
+            if device == "cuda":
+                torch.cuda.synchronize()
+            forward, backward = min(forward, middle - start), min(backward, time.perf_counter() - middle)
+        rate = num_envs * (sim.n_elements + 1) * steps / forward
+        print(
+            f"{num_envs:>8} | {rate:>16.3g} | {numba_rate:>16.3g} | {numba_rate / rate:>10.1f}x | "
+            f"{backward / forward:>15.2f}x"
+        )
 
 
 if __name__ == "__main__":

@@ -96,7 +96,10 @@ class RiserSimulator:
         num_envs: batch size, >= 1.
         vessel_disturbance: ``"paper"``, ``"none"``, a :class:`VesselDisturbance`, or one per env.
         distributed_load: ``"current"``, ``"none"``, a :class:`CurrentLoad`, or one per env.
-        backend: ``"numba"`` (fast kernel) or ``"numpy"`` (reference implementation).
+        backend: ``"numba"`` (fast kernel, the default), ``"numpy"`` (reference implementation)
+            or ``"torch"`` (:mod:`riser_gym.torch_backend`: the same scheme in torch, float64, on
+            ``device``; its functional API is differentiable).
+        device: the torch device of ``backend="torch"`` (``"cpu"``, ``"cuda"``, ...).
 
     Every env keeps its own time, parameters and disturbances. After a step that leaves an
     env's state non-finite, ``finite[e]`` is false and that env is frozen until reset.
@@ -111,11 +114,13 @@ class RiserSimulator:
         vessel_disturbance: str | VesselDisturbance | Sequence = "paper",
         distributed_load: str | CurrentLoad | Sequence = "current",
         backend: str = "numba",
+        device: str = "cpu",
     ) -> None:
         check_integer("num_envs", num_envs, 1)
         check_integer("n_elements", n_elements, 4)
-        if backend not in ("numba", "numpy"):
-            raise ValueError(f"backend must be 'numba' or 'numpy', got {backend!r}")
+        if backend not in ("numba", "numpy", "torch"):
+            raise ValueError(f"backend must be 'numba', 'numpy' or 'torch', got {backend!r}")
+        self.device = device
         self.num_envs = int(num_envs)
         self.n_elements = int(n_elements)
         self.backend = backend
@@ -320,6 +325,9 @@ class RiserSimulator:
             self._x[ids], self._v[ids], self._force[ids], self._steps[ids] = x, v, f, steps
             self._finite[ids] = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(v).all(axis=(1, 2))
             return
+        if self.backend == "torch":
+            self._advance_torch(control, n_steps)
+            return
         from riser_gym import _kernel
 
         kernel = _kernel.advance_parallel if self.num_envs >= PARALLEL_THRESHOLD else _kernel.advance_serial
@@ -337,6 +345,30 @@ class RiserSimulator:
             self.h,
             False,
         )
+
+    def _advance_torch(self, control: np.ndarray, n_steps: int) -> None:
+        import torch
+
+        from riser_gym import torch_backend
+
+        ids = np.flatnonzero(self._finite)
+        state = torch_backend.state_of(self, self.device)
+        with torch.no_grad():
+            x, v, f, steps = torch_backend.advance(
+                state["x"][ids],
+                state["v"][ids],
+                state["force"][ids],
+                state["steps"][ids],
+                state["rows"][ids],
+                state["profile"][ids],
+                torch.as_tensor(control[ids], dtype=torch.float64, device=self.device),
+                n_steps,
+                self.dt,
+                self.h,
+            )
+        self._x[ids], self._v[ids], self._force[ids] = x.cpu().numpy(), v.cpu().numpy(), f.cpu().numpy()
+        self._steps[ids] = steps.cpu().numpy().round().astype(np.int64)
+        self._finite[ids] = np.isfinite(self._x[ids]).all(axis=(1, 2)) & np.isfinite(self._v[ids]).all(axis=(1, 2))
 
     # ------------------------------------------------------------------ observables
     @property

@@ -1,0 +1,119 @@
+"""The scheme of :mod:`riser_gym.reference` in torch: batched, float64 by default, on any device,
+and differentiable (autograd through every step with respect to the control force, the initial
+state and the packed plant parameters).
+
+Two ways in:
+
+- ``RiserSimulator(..., backend="torch")`` steps its (numpy) state with this module, for a
+  device or a comparison; the numba kernel stays the default.
+- The functional API, for gradients: :func:`state_of` takes a simulator's state as tensors
+  (``x, v, force, steps, rows, profile``; ``rows`` are the packed parameters of
+  :mod:`riser_gym._layout`, e.g. ``rows[:, _layout.EI]``), and :func:`advance` returns the state
+  after ``n_steps`` steps without changing its inputs, so ``loss.backward()`` reaches the
+  control, the initial state and ``rows``.
+
+torch is imported only here (the ``rl`` extra installs it); nothing else in ``riser_gym``
+imports this module unless ``backend="torch"`` is asked for.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from riser_gym import _layout as L
+
+__all__ = ["advance", "conservative_forces", "external_forces", "state_of", "total_forces"]
+
+
+def _inverse_mass_and_damping(rows: torch.Tensor, n_elements: int, h: float):
+    """``1 / m_i`` (0 on the pinned seabed node) and ``C_i``, each ``(num_envs, 1, N + 1)``."""
+    lengths = torch.as_tensor(L.nodal_lengths(n_elements, h), dtype=rows.dtype, device=rows.device)
+    top = torch.zeros(n_elements + 1, dtype=rows.dtype, device=rows.device)
+    top[-1] = 1.0
+    mass = rows[:, L.RHO, None] * lengths + rows[:, L.MASS, None] * top
+    damping = rows[:, L.DAMP_C, None] * lengths + rows[:, L.DAMP_A, None] * top
+    moving = torch.ones(n_elements + 1, dtype=rows.dtype, device=rows.device)
+    moving[0] = 0.0
+    safe = torch.where(moving > 0, mass, torch.ones_like(mass))
+    return (moving / safe)[:, None, :], damping[:, None, :]
+
+
+def conservative_forces(x: torch.Tensor, rows: torch.Tensor, h: float) -> torch.Tensor:
+    """``-dV/dx`` at every node, ``(num_envs, 3, N + 1)`` (as :func:`reference.conservative_forces`)."""
+    EI = rows[:, L.EI, None, None]
+    EA = rows[:, L.EA, None]
+    T = rows[:, L.TENSION, None]
+    slopes = torch.diff(x, dim=-1) / h
+    strain = slopes[:, 2] + 0.5 * (slopes[:, 0] ** 2 + slopes[:, 1] ** 2)
+    tension = T + EA * strain
+    element = torch.stack([tension * slopes[:, 0], tension * slopes[:, 1], EA * strain], dim=1)
+    zero = torch.zeros_like(x[:, :, :1])
+    force = torch.cat([element, zero], dim=-1) - torch.cat([zero, element], dim=-1)
+    inner = (x[:, :2, 2:] - 2.0 * x[:, :2, 1:-1] + x[:, :2, :-2]) / h**2
+    moment = EI * torch.nn.functional.pad(inner, (1, 1))  # zero at both end nodes
+    padded = torch.nn.functional.pad(moment, (1, 1))
+    bending = (padded[:, :, :-2] - 2.0 * padded[:, :, 1:-1] + padded[:, :, 2:]) / h
+    return force - torch.nn.functional.pad(bending, (0, 0, 0, 1))
+
+
+def _vessel_forces(t: torch.Tensor, rows: torch.Tensor) -> torch.Tensor:
+    amp = rows[:, L.VESSEL_AMP : L.VESSEL_AMP + 3 * L.K].reshape(-1, 3, L.K)
+    freq = rows[:, L.VESSEL_FREQ : L.VESSEL_FREQ + 3 * L.K].reshape(-1, 3, L.K)
+    phase = rows[:, L.VESSEL_PHASE : L.VESSEL_PHASE + 3 * L.K].reshape(-1, 3, L.K)
+    sines = amp * torch.sin(freq * t[:, None, None] + phase)
+    return rows[:, L.VESSEL_MEAN : L.VESSEL_MEAN + 3] + sines.sum(dim=-1)
+
+
+def external_forces(t: torch.Tensor, rows: torch.Tensor, profile: torch.Tensor) -> torch.Tensor:
+    """Current loads on every node plus the vessel disturbance on the top node."""
+    modulation = (1.0 + rows[:, L.LOAD_MOD] * torch.sin(rows[:, L.LOAD_MOD_FREQ] * t)) ** 2
+    lift = torch.sin(rows[:, L.LOAD_SHED_FREQ] * t + rows[:, L.LOAD_PHASE])
+    scale = profile * modulation[:, None]
+    p = scale * (rows[:, L.LOAD_DRAG_P] + rows[:, L.LOAD_LIFT_P] * lift)[:, None]
+    q = scale * (rows[:, L.LOAD_DRAG_Q] + rows[:, L.LOAD_LIFT_Q] * lift)[:, None]
+    load = torch.stack([p, q, torch.zeros_like(p)], dim=1)
+    top = torch.zeros_like(load)
+    top[:, :, -1] = 1.0
+    return load + top * _vessel_forces(t, rows)[:, :, None]
+
+
+def total_forces(x, t, rows, profile, h):
+    """Conservative plus external nodal forces (no control, no damping)."""
+    return conservative_forces(x, rows, h) + external_forces(t, rows, profile)
+
+
+def advance(x, v, force, steps, rows, profile, control, n_steps: int, dt: float, h: float):
+    """``(x, v, force, steps)`` after ``n_steps`` velocity-Verlet steps under ``control``
+    ``(num_envs, 3)`` [N] (held), as :func:`reference.advance`; the inputs are not changed."""
+    n_elements = x.shape[-1] - 1
+    inv_mass, damping = _inverse_mass_and_damping(rows, n_elements, h)
+    top = torch.zeros(n_elements + 1, dtype=x.dtype, device=x.device)
+    top[-1] = 1.0
+    top_control = control[:, :, None] * top
+    implicit = 1.0 + 0.5 * dt * damping * inv_mass
+    for _ in range(n_steps):
+        v = v + 0.5 * dt * (force + top_control - damping * v) * inv_mass
+        x = x + dt * v
+        steps = steps + 1
+        force = total_forces(x, steps * dt, rows, profile, h)
+        v = (v + 0.5 * dt * (force + top_control) * inv_mass) / implicit
+    return x, v, force, steps
+
+
+def state_of(sim, device: str | torch.device = "cpu", dtype: torch.dtype = torch.float64) -> dict:
+    """A :class:`RiserSimulator`'s state as tensors: ``x, v, force, steps, rows, profile`` and
+    its ``dt, h`` (a copy: the simulator is not changed)."""
+
+    def tensor(array):
+        return torch.as_tensor(array, dtype=dtype, device=device).clone()
+
+    return {
+        "x": tensor(sim._x),
+        "v": tensor(sim._v),
+        "force": tensor(sim._force),
+        "steps": torch.as_tensor(sim._steps, dtype=dtype, device=device).clone(),
+        "rows": tensor(sim._rows),
+        "profile": tensor(sim._profile),
+        "dt": sim.dt,
+        "h": sim.h,
+    }
