@@ -70,7 +70,7 @@ def evaluate(args: argparse.Namespace) -> dict:
     if args.episodes < 2:
         _fail(f"--episodes must be >= 2 (for a confidence interval), got {args.episodes}")
     for name in args.policies:
-        if name not in POLICY_NAMES:
+        if name not in POLICY_NAMES and not (Path(name) / "apg.json").is_file():
             try:
                 check_model_file(model_files(name)[1])
             except ValueError as error:

@@ -1,0 +1,216 @@
+"""A policy trained by backpropagating the episode cost through the exact model (analytic policy
+gradients, truncated backpropagation through time) on the torch backend.
+
+The policy is an MLP on the env's 12-signal observation with a tanh output (the action in
+``[-1, 1]^3``). :class:`TorchTask` recomputes, in torch and from the simulator's state, what the
+env computes each control period: the observation (top displacement and slope, their backward
+differences over the period, scaled) and the cost parts (``w_x`` times the trapezoidal mean-square
+displacement, ``w_u |a|^2``, ``w_du |a - a_prev|^2``); a test checks both against the env. Sensor
+noise is added as the env adds it (Gaussian, per task). The crash rules (limit cost, the rest of
+the horizon charged) are not modelled: training starts from the task's own initial states and
+episodes that cross the displacement limit are scored by the env at evaluation.
+
+Training (:func:`train`): a batch of episodes drawn from the task with training seeds; each
+episode is cut into windows of ``window`` control periods; the loss of a window is its mean
+cost per env, the state is detached between windows (truncated BPTT), Adam with gradient
+clipping. ``python -m agents.apg --env RiserVessel3D-v1 --out runs/apg`` writes ``apg.pt``,
+``apg.json`` and ``curve.json`` (training cost per window); ``evaluate.py --policies runs/apg``
+scores it like every policy (SB3's ``predict`` protocol).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import torch
+
+import riser_gym  # noqa: F401  (registers the ids)
+from riser_gym import torch_backend
+from riser_gym.envs.task import OBSERVATION_BOUND
+
+__all__ = ["APGPolicy", "TorchTask", "make_mlp", "train"]
+
+
+def make_mlp(hidden: tuple[int, ...] = (64, 64)) -> torch.nn.Sequential:
+    layers: list[torch.nn.Module] = []
+    size = 12
+    for width in hidden:
+        layers += [torch.nn.Linear(size, width), torch.nn.Tanh()]
+        size = width
+    head = torch.nn.Linear(size, 3)
+    torch.nn.init.zeros_(head.weight)  # the untrained policy is zero control, which never crashes
+    torch.nn.init.zeros_(head.bias)
+    return torch.nn.Sequential(*layers, head, torch.nn.Tanh()).double()
+
+
+class TorchTask:
+    """The env's sensors and cost, in torch, for the batch of a vector env's simulator."""
+
+    def __init__(self, vec) -> None:
+        task = vec.unwrapped.task
+        config = task.config
+        self.sim = task.sim
+        self.inverse_scales = torch.as_tensor(task._inverse_scales)
+        self.node_weights = torch.as_tensor(task._node_weights)
+        self.weights = [float(w) for w in task._cost_weights]
+        self.force_limits = torch.as_tensor(task.force_limits)
+        self.noise_std = torch.as_tensor(task._noise_std)
+        self.control_dt = config.control_dt
+        self.substeps = self.sim.steps_for(config.control_dt)
+
+    def sample(self, x: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
+        """Top displacement and slope ``(n, 6)``, with the sensors' noise."""
+        h = self.sim.h
+        slope = (3.0 * x[:, :, -1] - 4.0 * x[:, :, -2] + x[:, :, -3]) / (2.0 * h)
+        sample = torch.cat([x[:, :, -1], slope], dim=1)
+        if generator is not None and bool((self.noise_std > 0).any()):
+            sample = sample + torch.randn(sample.shape, generator=generator, dtype=sample.dtype) * self.noise_std
+        return sample
+
+    def observe(self, sample: torch.Tensor, previous: torch.Tensor) -> torch.Tensor:
+        rates = (sample - previous) / self.control_dt
+        scaled = torch.cat([sample, rates], dim=1) * self.inverse_scales
+        return scaled.clamp(-OBSERVATION_BOUND, OBSERVATION_BOUND)
+
+    def cost(self, x: torch.Tensor, action: torch.Tensor, previous_action: torch.Tensor | None) -> torch.Tensor:
+        mean_square = ((x**2).sum(dim=1) * self.node_weights).sum(dim=1)
+        cost = self.weights[0] * mean_square + self.weights[1] * (action**2).sum(dim=1)
+        if previous_action is not None:
+            cost = cost + self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
+        return cost
+
+
+def _episodes(env_id: str, n: int, seed: int, env_kwargs: dict):
+    vec = gym.make_vec(env_id, num_envs=n, **env_kwargs)
+    vec.reset(seed=seed)
+    return vec, TorchTask(vec), torch_backend.state_of(vec.unwrapped.task.sim)
+
+
+def train(
+    env_id: str = "RiserVessel3D-v1",
+    iterations: int = 200,
+    batch: int = 16,
+    window: int = 50,
+    hidden: tuple[int, ...] = (64, 64),
+    lr: float = 1e-3,
+    seed: int = 0,
+    env_kwargs: dict | None = None,
+    log=print,
+) -> tuple[torch.nn.Sequential, list[dict]]:
+    """Train an MLP policy by truncated BPTT; return it and the curve (cost per window)."""
+    torch.manual_seed(seed)
+    policy = make_mlp(hidden)
+    optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
+    generator = torch.Generator().manual_seed(seed)
+    curve: list[dict] = []
+    episode, done = 0, 0
+    start = time.perf_counter()
+    while done < iterations:
+        # a fresh batch of training episodes (seeds below 10000; held-out seeds are 20000+)
+        vec, task, state = _episodes(env_id, batch, seed * 1000 + episode * batch, env_kwargs or {})
+        episode += 1
+        x, v, force, steps = state["x"], state["v"], state["force"], state["steps"]
+        previous = task.sample(x, generator)
+        observation = task.observe(previous, previous)
+        observation[:, 6:] = 0.0  # the first observation has no rates (the riser starts at rest)
+        previous_action = None
+        horizon = vec.unwrapped.task.config.max_episode_steps or 1000
+        for _ in range(0, horizon, window):
+            total = torch.zeros((), dtype=torch.float64)
+            for _ in range(window):
+                action = policy(observation)
+                x, v, force, steps = torch_backend.advance(
+                    x,
+                    v,
+                    force,
+                    steps,
+                    state["rows"],
+                    state["profile"],
+                    action * task.force_limits,
+                    task.substeps,
+                    state["dt"],
+                    state["h"],
+                )
+                total = total + task.cost(x, action, previous_action).mean()
+                sample = task.sample(x, generator)
+                observation, previous, previous_action = task.observe(sample, previous), sample, action
+            optimizer.zero_grad()
+            (total / window).backward()
+            torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
+            optimizer.step()
+            curve.append(
+                {
+                    "iteration": done,
+                    "window_cost_per_step": float(total.detach()) / window,
+                    "wall_s": time.perf_counter() - start,
+                }
+            )
+            done += 1
+            if done % 20 == 0:
+                cost, wall = float(total.detach()) / window, time.perf_counter() - start
+                log(f"iteration {done}: cost per step {cost:.4g} ({wall:.0f} s)")
+            x, v, force, steps = x.detach(), v.detach(), force.detach(), steps.detach()
+            observation, previous = observation.detach(), previous.detach()
+            previous_action = previous_action.detach()
+            if done >= iterations:
+                break
+        vec.close()
+    return policy, curve
+
+
+class APGPolicy:
+    """A trained MLP in SB3's ``predict`` protocol (deterministic)."""
+
+    def __init__(self, policy: torch.nn.Sequential) -> None:
+        self.policy = policy.eval()
+
+    @classmethod
+    def load(cls, run_dir: str | Path) -> APGPolicy:
+        config = json.loads((Path(run_dir) / "apg.json").read_text())
+        policy = make_mlp(tuple(config["hidden"]))
+        policy.load_state_dict(torch.load(Path(run_dir) / "apg.pt", weights_only=True))
+        return cls(policy)
+
+    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
+        obs = np.asarray(observation, dtype=np.float64)
+        single = obs.ndim == 1
+        with torch.no_grad():
+            action = self.policy(torch.as_tensor(obs.reshape(-1, 12))).numpy().astype(np.float32)
+        return (action[0] if single else action), state
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--env", default="RiserVessel3D-v1")
+    parser.add_argument("--iterations", type=int, default=200, help="updates (windows) (default: 200)")
+    parser.add_argument("--batch", type=int, default=16, help="episodes per batch (default: 16)")
+    parser.add_argument("--window", type=int, default=50, help="control periods per window (default: 50)")
+    parser.add_argument("--lr", type=float, default=1e-3)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args(argv)
+    for name in ("iterations", "batch", "window"):
+        if getattr(args, name) < 1:
+            parser.error(f"--{name} must be >= 1, got {getattr(args, name)}")
+    hidden = (64, 64)
+    policy, curve = train(args.env, args.iterations, args.batch, args.window, hidden, args.lr, args.seed)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.save(policy.state_dict(), out / "apg.pt")
+    config = {
+        "env": args.env,
+        "hidden": list(hidden),
+        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed")},
+    }
+    (out / "apg.json").write_text(json.dumps(config, indent=1))
+    (out / "curve.json").write_text(json.dumps(curve, indent=1))
+    print(f"wrote {out}/apg.pt, apg.json, curve.json")
+
+
+if __name__ == "__main__":
+    main()

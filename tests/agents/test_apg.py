@@ -1,0 +1,73 @@
+"""The gradient-trained policy: the torch task's observation and cost are the env's, training
+through the model lowers the cost, and evaluate.py scores the result like every policy."""
+
+from __future__ import annotations
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch
+
+from agents import apg
+from agents.cli import evaluate
+from riser_gym import torch_backend
+
+
+@pytest.mark.parametrize("env_id", ["RiserVessel3D-v1", "RiserVessel3DRandom-v1"])
+def test_the_torch_task_observes_and_costs_as_the_env(env_id):
+    vec = gym.make_vec(env_id, num_envs=3, displacement_noise=0.0, slope_noise=0.0)
+    obs, _ = vec.reset(seed=4)
+    task = apg.TorchTask(vec)
+    previous = task.sample(torch_backend.state_of(vec.unwrapped.task.sim)["x"], None)
+    previous_action = None
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        action = rng.uniform(-0.3, 0.3, (3, 3))
+        obs, reward, *_ = vec.step(action.astype(np.float32))
+        x = torch_backend.state_of(vec.unwrapped.task.sim)["x"]
+        sample = task.sample(x, None)
+        a = torch.as_tensor(action.astype(np.float32), dtype=torch.float64)
+        np.testing.assert_allclose(task.observe(sample, previous).numpy(), obs, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(task.cost(x, a, previous_action).numpy(), -reward, rtol=1e-9)
+        previous, previous_action = sample, a
+
+
+def test_training_through_the_model_lowers_the_cost_and_evaluate_scores_it(tmp_path):
+    kwargs = {"max_episode_steps": 100}  # 5 windows of 20 periods per episode
+    policy, curve = apg.train(
+        "RiserVessel3D-v1",
+        iterations=30,
+        batch=4,
+        window=20,
+        hidden=(16,),
+        lr=1e-2,
+        env_kwargs=kwargs,
+        log=lambda line: None,
+    )
+    costs = np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)  # episode x window
+    assert costs[-1].sum() < 0.98 * costs[0].sum()  # the same windows of a later episode cost less (-4.6 %)
+    out = tmp_path / "apg"
+    out.mkdir()
+    torch.save(policy.state_dict(), out / "apg.pt")
+    (out / "apg.json").write_text(json.dumps({"hidden": [16]}))
+    loaded = apg.APGPolicy.load(out)
+    action, _ = loaded.predict(np.zeros(12, dtype=np.float32))
+    assert action.shape == (3,) and np.all(np.abs(action) <= 1)
+    evaluate.main(
+        [
+            "--policies",
+            "zero",
+            str(out),
+            "--episodes",
+            "2",
+            "--no-plots",
+            "--out",
+            str(tmp_path / "eval"),
+            "--env-kwargs",
+            json.dumps(kwargs),
+        ]
+    )
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
+    assert summary["apg"]["score"]["mean"] < summary["zero"]["score"]["mean"]
