@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import re
 import sys
 from collections import defaultdict
@@ -39,6 +40,8 @@ LABELS = {
     "pd_kf": "tuned PD on Kalman-filter rates",
     "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
     "ppo scratch": "**PPO from scratch, diagnosed recipe, 2M env steps**",
+    "apg": "**APG**: MLP trained through the differentiable model, 400 updates",
+    "ppo residual recipe 1M": "residual PPO on the adaptive law, the from-scratch recipe, 1M",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",
     "sac residual": "residual SAC, 50k",
@@ -70,7 +73,10 @@ def _cell(entry: dict | None, reference: bool) -> str:
         text = f"{score} (reference)"
     else:
         rel, half = 100 * entry["relative"][0], 100 * entry["relative"][1]
-        text = f"{score} ({rel:+.0f}%)" if half == 0 else f"{score} ({rel:+.0f}% ± {half:.0f}%)"
+        if math.isnan(half):  # one training seed: no interval across seeds
+            text = f"{score} ({rel:+.0f}%, 1 seed)"
+        else:
+            text = f"{score} ({rel:+.0f}%)" if half == 0 else f"{score} ({rel:+.0f}% ± {half:.0f}%)"
     if entry["diverged"]:
         text += f", **{entry['diverged']}/{entry['episodes']} diverged**"
     return text
