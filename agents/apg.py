@@ -91,6 +91,15 @@ def _episodes(env_id: str, n: int, seed: int, env_kwargs: dict):
     return vec, TorchTask(vec), torch_backend.state_of(vec.unwrapped.task.sim)
 
 
+def _base_action(base, observation: torch.Tensor, episode_start: bool) -> torch.Tensor:
+    """The base law's action on the (detached) observation: a constant of the gradient, so that
+    the policy learns the correction on top of it (the law's own dependence on the state is not
+    differentiated)."""
+    start = np.full(observation.shape[0], episode_start)
+    action, _ = base.predict(observation.detach().numpy().astype(np.float32), episode_start=start)
+    return torch.as_tensor(np.asarray(action, dtype=np.float64))
+
+
 def train(
     env_id: str = "RiserVessel3D-v1",
     iterations: int = 200,
@@ -101,8 +110,11 @@ def train(
     seed: int = 0,
     env_kwargs: dict | None = None,
     log=print,
+    residual_alpha: float | None = None,
 ) -> tuple[torch.nn.Sequential, list[dict]]:
-    """Train an MLP policy by truncated BPTT; return it and the curve (cost per window)."""
+    """Train an MLP policy by truncated BPTT; return it and the curve (cost per window). With
+    ``residual_alpha``, the residual form: the action is ``clip(adaptive_law(obs) + alpha *
+    mlp(obs), -1, 1)`` (the paper's law, its states advancing as when it runs alone)."""
     torch.manual_seed(seed)
     policy = make_mlp(hidden)
     optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
@@ -119,11 +131,19 @@ def train(
         observation = task.observe(previous, previous)
         observation[:, 6:] = 0.0  # the first observation has no rates (the riser starts at rest)
         previous_action = None
+        base = None
+        if residual_alpha is not None:
+            from baselines.adaptive import AdaptiveRobustController
+
+            base = AdaptiveRobustController.from_env(vec)
+            base_action = _base_action(base, observation, True)
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
             total = torch.zeros((), dtype=torch.float64)
             for _ in range(window):
                 action = policy(observation)
+                if base is not None:
+                    action = torch.clamp(base_action + residual_alpha * action, -1.0, 1.0)
                 x, v, force, steps = torch_backend.advance(
                     x,
                     v,
@@ -139,6 +159,8 @@ def train(
                 total = total + task.cost(x, action, previous_action).mean()
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
+                if base is not None:
+                    base_action = _base_action(base, observation, False)
             optimizer.zero_grad()
             (total / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
@@ -166,21 +188,34 @@ def train(
 class APGPolicy:
     """A trained MLP in SB3's ``predict`` protocol (deterministic)."""
 
-    def __init__(self, policy: torch.nn.Sequential) -> None:
+    def __init__(self, policy: torch.nn.Sequential, base=None, alpha: float | None = None) -> None:
         self.policy = policy.eval()
+        self.base, self.alpha = base, alpha
 
     @classmethod
-    def load(cls, run_dir: str | Path) -> APGPolicy:
+    def load(cls, run_dir: str | Path, env=None) -> APGPolicy:
+        """The policy of ``run_dir``; a residual one needs ``env`` (its base law's ``from_env``)."""
         config = json.loads((Path(run_dir) / "apg.json").read_text())
         policy = make_mlp(tuple(config["hidden"]))
         policy.load_state_dict(torch.load(Path(run_dir) / "apg.pt", weights_only=True))
-        return cls(policy)
+        alpha = config.get("residual_alpha")
+        if alpha is None:
+            return cls(policy)
+        from baselines.adaptive import AdaptiveRobustController
+
+        if env is None:
+            raise ValueError(f"{run_dir} is a residual policy: load it with the env its base law runs on")
+        return cls(policy, AdaptiveRobustController.from_env(env), alpha)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         obs = np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         with torch.no_grad():
-            action = self.policy(torch.as_tensor(obs.reshape(-1, 12))).numpy().astype(np.float32)
+            action = self.policy(torch.as_tensor(obs.reshape(-1, 12))).numpy()
+        if self.base is not None:
+            base, _ = self.base.predict(obs.reshape(-1, 12).astype(np.float32), episode_start=episode_start)
+            action = np.clip(np.asarray(base, dtype=np.float64) + self.alpha * action, -1.0, 1.0)
+        action = action.astype(np.float32)
         return (action[0] if single else action), state
 
 
@@ -192,20 +227,37 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--window", type=int, default=50, help="control periods per window (default: 50)")
     parser.add_argument("--lr", type=float, default=1e-3)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--residual-alpha",
+        type=float,
+        default=None,
+        help="train the residual form on the adaptive law, with this alpha in (0, 1]",
+    )
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     for name in ("iterations", "batch", "window"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} must be >= 1, got {getattr(args, name)}")
     hidden = (64, 64)
-    policy, curve = train(args.env, args.iterations, args.batch, args.window, hidden, args.lr, args.seed)
+    if args.residual_alpha is not None and not 0.0 < args.residual_alpha <= 1.0:
+        parser.error(f"--residual-alpha must be in (0, 1], got {args.residual_alpha}")
+    policy, curve = train(
+        args.env,
+        args.iterations,
+        args.batch,
+        args.window,
+        hidden,
+        args.lr,
+        args.seed,
+        residual_alpha=args.residual_alpha,
+    )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     torch.save(policy.state_dict(), out / "apg.pt")
     config = {
         "env": args.env,
         "hidden": list(hidden),
-        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed")},
+        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha")},
     }
     (out / "apg.json").write_text(json.dumps(config, indent=1))
     (out / "curve.json").write_text(json.dumps(curve, indent=1))

@@ -256,7 +256,8 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     if (Path(name) / "apg.json").is_file():  # a policy trained through the model (agents/apg.py)
         from agents.apg import APGPolicy
 
-        return APGPolicy.load(name), make_vec_env(env_id, n_envs, env_kwargs)
+        venv = make_vec_env(env_id, n_envs, env_kwargs)
+        return APGPolicy.load(name, venv), venv
     run_dir, model_path, stats = model_files(name)
     config = read_run_config(run_dir)
     merged_kwargs = dict(config.get("env_kwargs") or {})

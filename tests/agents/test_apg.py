@@ -71,3 +71,38 @@ def test_training_through_the_model_lowers_the_cost_and_evaluate_scores_it(tmp_p
     )
     summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
     assert summary["apg"]["score"]["mean"] < summary["zero"]["score"]["mean"]
+
+
+def test_the_residual_form_starts_at_the_adaptive_law_and_learns_a_correction(tmp_path):
+    from agents.evaluation import run_episodes
+    from agents.factory import POLICY_NAMES, make_vec_env
+
+    kwargs = {"max_episode_steps": 100}
+    untrained = apg.make_mlp((16,))  # zero head: the correction is 0
+    venv = make_vec_env("RiserVessel3DRandom-v1", 2, kwargs)
+    law = POLICY_NAMES["adaptive"].from_env(venv)
+    residual = apg.APGPolicy(untrained, POLICY_NAMES["adaptive"].from_env(venv), alpha=0.5)
+    scores = [
+        run_episodes(p, make_vec_env("RiserVessel3DRandom-v1", 2, kwargs), 7)[0]["score"] for p in (law, residual)
+    ]
+    np.testing.assert_array_equal(scores[0], scores[1])  # bit for bit the law, across the law's own states
+    policy, curve = apg.train(
+        "RiserVessel3D-v1",
+        iterations=30,
+        batch=4,
+        window=20,
+        hidden=(16,),
+        lr=1e-2,
+        env_kwargs=kwargs,
+        log=lambda line: None,
+        residual_alpha=0.5,
+    )
+    costs = np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
+    assert costs[-1].sum() < 0.98 * costs[0].sum()
+    out = tmp_path / "apg"
+    out.mkdir()
+    torch.save(policy.state_dict(), out / "apg.pt")
+    (out / "apg.json").write_text(json.dumps({"hidden": [16], "residual_alpha": 0.5}))
+    with pytest.raises(ValueError, match="residual policy"):
+        apg.APGPolicy.load(out)
+    assert apg.APGPolicy.load(out, venv).alpha == 0.5
