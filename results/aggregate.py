@@ -41,6 +41,7 @@ LABELS = {
     "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
     "ppo scratch": "**PPO from scratch, diagnosed recipe, 2M env steps**",
     "apg": "**APG**: MLP trained through the differentiable model, 400 updates",
+    "apg residual": "APG, residual on the adaptive law (alpha 0.5), 400 updates",
     "ppo residual recipe 1M": "residual PPO on the adaptive law, the from-scratch recipe, 1M",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",

@@ -18,4 +18,4 @@ for task in RiserVessel3D RiserVessel3DRandom; do
   python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch results/models/"$task"-v1_ppo_scratch_s*
 done
 # the gradient-trained policies' training curves (python -m agents.apg; 3 seeds per task)
-python results/apg_curve.py results/curves/apg.png results/models/*_apg_s*
+python results/apg_curve.py results/curves/apg.png results/models/*_apg_s* results/models/*_apg_residual_s*
