@@ -12,11 +12,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecMonitor, 
 
 from agents.config import ALGORITHMS
 from agents.residual import ResidualVecEnv
-from baselines.adaptive import AdaptiveRobustController, SgnAdaptiveController
-from baselines.adaptive_pd import AdaptivePDController
-from baselines.classical import PDController, ZeroController
-from baselines.estimated_rates import AdaptiveKFController, PDKFController, SgnKFController
-from baselines.lqg import LQGController
+from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
 
 __all__ = [
@@ -33,18 +29,8 @@ __all__ = [
 ]
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
-#: The model-based baselines by name.
-POLICY_NAMES = {
-    "zero": ZeroController,
-    "pd": PDController,
-    "sgn": SgnAdaptiveController,
-    "adaptive": AdaptiveRobustController,
-    "adaptive_pd": AdaptivePDController,
-    "lqg": LQGController,
-    "adaptive_kf": AdaptiveKFController,
-    "sgn_kf": SgnKFController,
-    "pd_kf": PDKFController,
-}
+#: The model-based baselines by name (the one name table, :data:`baselines.residual.BASE_LAWS`).
+POLICY_NAMES = {name: base_law_class(name) for name in BASE_LAWS}
 
 
 def check_env_id(env_id: str) -> None:

@@ -26,7 +26,7 @@ from gymnasium import spaces
 
 from riser_gym.checks import check_number
 
-__all__ = ["BASE_LAWS", "ResidualCore", "ResidualWrapper", "base_law", "make_residual_env"]
+__all__ = ["BASE_LAWS", "ResidualCore", "ResidualWrapper", "base_law", "base_law_class", "make_residual_env"]
 
 #: The base laws by name (``evaluate.py``'s names) and where they live.
 BASE_LAWS = {
@@ -42,14 +42,19 @@ BASE_LAWS = {
 }
 
 
-def base_law(name: str, env):
-    """The base law ``name`` of :data:`BASE_LAWS`, built for ``env`` (``from_env``)."""
+def base_law_class(name: str) -> type:
+    """The controller class of ``name`` in :data:`BASE_LAWS` (imported on demand)."""
     import importlib
 
     if name not in BASE_LAWS:
         raise ValueError(f"base must be one of {sorted(BASE_LAWS)}, got {name!r}")
     module, cls = BASE_LAWS[name].split(":")
-    return getattr(importlib.import_module(module), cls).from_env(env)
+    return getattr(importlib.import_module(module), cls)
+
+
+def base_law(name: str, env):
+    """The base law ``name`` of :data:`BASE_LAWS`, built for ``env`` (``from_env``)."""
+    return base_law_class(name).from_env(env)
 
 
 class ResidualCore:

@@ -31,9 +31,11 @@ from pathlib import Path
 
 import numpy as np
 
-#: Baselines a residual agent can correct (``agents.factory.POLICY_NAMES``; kept here so that
-#: ``--help`` needs no heavy import).
-BASE_NAMES = ["adaptive", "adaptive_pd", "pd", "sgn", "zero", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
+from baselines.residual import BASE_LAWS
+
+#: Baselines a residual agent can correct (the one name table; importing it loads no controller,
+#: so ``--help`` stays light).
+BASE_NAMES = list(BASE_LAWS)
 
 DEFAULT_EVAL_SEED = 10_000  # evaluation seeds seed..seed+k never overlap training seeds (< 10_000)
 
