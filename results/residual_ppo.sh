@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Residual PPO on a base law (default: the paper's adaptive law) with the from-scratch recipe of
-# results/scratch_ppo.sh where it applies: reward normalisation while training, tanh-squashed
+# Residual PPO on a base law (default: the paper's adaptive law) with the residual recipe
+# (agents/hyperparams/ppo.yml, the residual ids' entries, read by train.py --recipe), which is the
+# from-scratch recipe where it applies: reward normalisation while training, tanh-squashed
 # actions, a zero-initialised action head (the untrained agent is the base law), quiet gSDE
 # exploration (log std -3) resampled every 4 steps, 64 envs. No action repeat: the base law
 # acts every 0.1 s period. STEPS env steps per run (default 1000000). Resumable: a run
@@ -12,15 +13,13 @@ env="$1"; shift
 base="${BASE:-adaptive}"
 extra=(); variant=""
 if [ -n "${ALPHA:-}" ]; then extra+=(--alpha "$ALPHA"); variant="_alpha${ALPHA}"; fi
-case "$env" in *Random*) extra+=(--normalize) ;; esac
 for seed in "$@"; do
   out="runs/residual_ppo/${env}_ppo_residual_${base}${variant}_s${seed}"
   if [ -f "$out/config.json" ]; then
     python train.py --resume "$out" --no-progress
   else
-    python train.py --algo ppo --residual --base "$base" --env "$env" --n-envs 64 --timesteps "${STEPS:-1000000}" \
+    python train.py --algo ppo --residual --base "$base" --env "$env" --recipe --timesteps "${STEPS:-1000000}" \
       --eval-freq 100000 --eval-episodes 4 --checkpoint-freq 100000 --seed "$seed" \
-      --normalize-reward "${extra[@]}" --hp squash_output=true log_std_init=-3 sde_sample_freq=4 \
-      --out "$out" --no-progress
+      "${extra[@]}" --out "$out" --no-progress
   fi
 done

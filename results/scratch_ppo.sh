@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# PPO from scratch with the recipe that stopped the divergence (results/README.md, "Why agents
-# trained from scratch diverged"): reward normalisation while training, tanh-squashed actions,
+# PPO from scratch with the recipe that stopped the divergence (agents/hyperparams/ppo.yml, read by
+# train.py --recipe; results/README.md, "Why agents trained from scratch diverged"): reward
+# normalisation while training, tanh-squashed actions,
 # 1 s decisions (action repeat 10), zero-initialised action head (the untrained agent is zero
 # control), quiet gSDE exploration (log std -3) resampled every 4 decisions. 64 envs;
 # STEPS decisions per run (default 200000 = 2M env steps of 0.1 s; 2-3 min alone on the
@@ -12,8 +13,6 @@
 # Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
 set -euo pipefail
 env="$1"; shift
-extra=()
-case "$env" in *Random*) extra=(--normalize) ;; esac
 repeat="${REPEAT:-10}"; gamma="${GAMMA:-0.99}"
 variant=""
 [ "$repeat" = 10 ] || variant="${variant}_repeat${repeat}"
@@ -23,9 +22,8 @@ for seed in "$@"; do
   if [ -f "$out/config.json" ]; then
     python train.py --resume "$out" --no-progress
   else
-    python train.py --algo ppo --no-residual --env "$env" --n-envs 64 --timesteps "${STEPS:-200000}" \
+    python train.py --algo ppo --no-residual --env "$env" --recipe --timesteps "${STEPS:-200000}" \
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
-      --normalize-reward "${extra[@]}" --action-repeat "$repeat" --zero-init \
-      --hp squash_output=true log_std_init=-3 sde_sample_freq=4 gamma="$gamma" --out "$out" --no-progress
+      --action-repeat "$repeat" --hp gamma="$gamma" --out "$out" --no-progress
   fi
 done

@@ -115,6 +115,13 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="KEY=VALUE",
         help="override hyperparameters of agents/config.py, e.g. --hp learning_rate=1e-3",
     )
+    parser.add_argument(
+        "--recipe",
+        action="store_true",
+        help="take the settings this command does not give (n_envs, budget, normalisation, action "
+        "repeat, hyperparameters; zero-init on) from the recipe of the algorithm for this task, "
+        "agents/hyperparams/<algo>.yml (rl-zoo3's format; a residual agent: the residual id's entry)",
+    )
     parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     parser.add_argument(
@@ -175,6 +182,7 @@ def validate(args: argparse.Namespace) -> dict:
         if not ok:
             _fail(message)
     hyperparameters = default_hyperparameters(args.algo, args.env)
+    hyperparameters.update(getattr(args, "recipe_hyperparameters", {}))
     hyperparameters.update(overrides)
     try:
         check_hyperparameters(args.algo, hyperparameters)
@@ -208,7 +216,27 @@ def validate(args: argparse.Namespace) -> dict:
         "hyperparameters": hyperparameters,
         "env_kwargs": env_kwargs,
         "progress_bar": not args.no_progress,
+        "recipe": getattr(args, "recipe_source", None),
     }
+
+
+def apply_recipe(args: argparse.Namespace, argv: list[str] | None) -> None:
+    """With ``--recipe``: every setting that the command line does not give comes from the
+    recipe (:func:`agents.recipes.load_recipe`), and the action head starts at zero."""
+    from agents.recipes import load_recipe
+
+    try:
+        recipe = load_recipe(args.algo, args.env, args.residual)
+    except ValueError as error:
+        _fail(f"--recipe: {error}")
+    given = explicit_flags(argv)
+    for dest, value in recipe.items():
+        if dest != "hyperparameters" and dest not in given:
+            setattr(args, dest, value)
+    if "zero_init" not in given:
+        args.zero_init = True
+    args.recipe_hyperparameters = recipe["hyperparameters"]
+    args.recipe_source = recipe.source
 
 
 def versions() -> dict:
@@ -467,6 +495,9 @@ def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
             for key, given in parse_overrides(config["algo"], value).items():
                 if config["hyperparameters"].get(key) != given:
                     conflicts.append(f"--hp {key}={given} (the run has {config['hyperparameters'].get(key)})")
+        elif dest == "recipe":
+            if not config.get("recipe"):
+                conflicts.append("--recipe (the run was not started from a recipe)")
         elif dest == "env_kwargs":
             if json.loads(value) != config["env_kwargs"]:
                 conflicts.append(f"--env-kwargs {value} (the run has {json.dumps(config['env_kwargs'])})")
@@ -492,6 +523,8 @@ def main(argv: list[str] | None = None) -> None:
         except ValueError as error:
             _fail(str(error))
     else:
+        if args.recipe:
+            apply_recipe(args, argv)
         config = validate(args)
     try:
         built = build(config)

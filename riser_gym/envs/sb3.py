@@ -28,7 +28,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from riser_gym.checks import check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
-from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
+from riser_gym.envs.task import COST_KEYS, INFO_KEYS, RiserTask, TaskConfig
 from riser_gym.envs.vector import seeded_generators
 
 __all__ = ["RiserVesselSB3VecEnv", "make_sb3_vec_env"]
@@ -101,7 +101,7 @@ class RiserVesselSB3VecEnv(VecEnv):
             reward[live] += step[1][live]
             terminated[live], truncated[live] = step[2][live], step[3][live]
             for key, value in step[4].items():
-                if key in _COST_KEYS:
+                if key in COST_KEYS:
                     info[key][live] += value[live]
                 else:
                     info[key][live] = value[live]
@@ -162,8 +162,6 @@ class RiserVesselSB3VecEnv(VecEnv):
         return state
 
 
-#: Info entries summed over the periods of a repeated action.
-_COST_KEYS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
 #: Info entries that are ``(3,)`` arrays per env.
 _VECTOR_KEYS = ("top_displacement", "top_slope", "force")
 

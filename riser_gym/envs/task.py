@@ -67,6 +67,10 @@ INFO_KEYS = (
     "force",
     "termination_code",
 )
+#: The cost parts of ``info``: summed over the periods of a repeated action (the SB3 adapter's
+#: ``action_repeat``, :class:`riser_gym.wrappers.ActionRepeat`), the other entries are the last
+#: period's.
+COST_KEYS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
 #: Why an episode terminated (the names of the codes).
 NOT_TERMINATED, NON_FINITE, DISPLACEMENT_LIMIT = "", "non_finite_state", "displacement_limit"
 #: ``info["termination_code"]`` of each reason: 0 running (or truncated), 1 the displacement

@@ -1,6 +1,7 @@
 """Other people's RL code on the registered envs: torchrl's wrappers (its own spec checks) on the
-native vector env in both auto-reset modes it accepts and on its own vectorised ``GymEnv``, and
-Gymnasium's vector wrappers. torchrl installs with the ``clients`` extra (CI installs it)."""
+native vector env in both auto-reset modes it accepts and on its own vectorised ``GymEnv``,
+Gymnasium's vector wrappers, and rl-zoo3's train script with the recipes the project ships. torchrl
+and rl-zoo3 install with the ``clients`` extra (CI installs it)."""
 
 from __future__ import annotations
 
@@ -45,3 +46,37 @@ def test_gymnasium_vector_wrappers_on_the_native_env():
     for _ in range(3):
         _, _, _, truncated, info = env.step(np.zeros((2, 3), dtype=np.float32))
     assert truncated.all() and info["_episode"].all() and np.all(info["episode"]["l"] == 3)
+
+
+@pytest.mark.parametrize(
+    ("algo", "env_id", "overrides"),
+    [
+        ("ppo", "RiserVessel3D-v1", ["n_envs:2", "n_steps:128", "batch_size:64", "n_epochs:1"]),
+        ("sac", "RiserVessel3DRandomResidual-v1", ["n_envs:1", "learning_starts:50", "batch_size:32"]),
+    ],
+)
+def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, overrides):
+    """rl-zoo3's own train script on the registered id with agents/hyperparams/<algo>.yml as it
+    is (its ActionRepeat wrapper, normalisation and policy kwargs), budget and batch shrunk."""
+    pytest.importorskip("rl_zoo3")
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import stable_baselines3
+
+    conf = Path(__file__).resolve().parents[2] / "agents" / "hyperparams" / f"{algo}.yml"
+    command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id, "--gym-packages", "riser_gym"]
+    command += ["--conf-file", str(conf), "-n", "256", "--eval-freq", "-1", "-f", str(tmp_path), "--seed", "0"]
+    command += ["--log-interval", "-1", "--hyperparams", *overrides]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    run = tmp_path / algo / f"{env_id}_1"
+    model = getattr(stable_baselines3, algo.upper()).load(run / f"{env_id}.zip", device="cpu")
+    env = gym.make(env_id)
+    obs, _ = env.reset(seed=0)
+    action, _ = model.predict(obs, deterministic=True)
+    assert action.shape == (3,) and np.all(np.abs(action) <= 1)
+    if algo == "ppo":  # 128 decisions of 1 s per env: a whole episode each, counted in 0.1 s periods
+        lengths = [int(line.split(",")[1]) for line in (run / "0.monitor.csv").read_text().splitlines()[2:]]
+        assert lengths == [1000]

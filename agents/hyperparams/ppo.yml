@@ -1,0 +1,59 @@
+# PPO training recipes for riser-gym, one entry per registered id, in rl-baselines3-zoo's format:
+#   python -m rl_zoo3.train --algo ppo --env RiserVessel3D-v1 --gym-packages riser_gym \
+#       --conf-file agents/hyperparams/ppo.yml
+# and train.py reads the same entries: python train.py --algo ppo --env <id> --no-residual --recipe
+# (a residual agent, train.py --residual --recipe, takes the entry of the task's residual id).
+# Every hyperparameter is given (rl-zoo3 fills the rest from SB3's defaults, which differ from
+# agents/config.py's). n_timesteps counts agent steps: with ActionRepeat 10, 200000 decisions of
+# 1 s are 2M env steps of 0.1 s. How each setting was found, and what else was tried:
+# results/README.md ("Why agents trained from scratch diverged", "Decision interval").
+# Not expressible here: train.py --recipe also zeroes the action head (the untrained agent is zero
+# control, or the base law); under rl-zoo3, SB3's orthogonal init (gain 0.01) of PPO's head is
+# close to it.
+
+# From scratch, nominal plant: 94.7 +- 3.3 held-out (-50% vs the adaptive law), 5 seeds, 0/100 diverged.
+RiserVessel3D-v1: &scratch
+  n_envs: 64
+  n_timesteps: 200000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': False, 'norm_reward': True}"
+  env_wrapper:
+    - riser_gym.wrappers.ActionRepeat:
+        repeat: 10
+  learning_rate: 1.0e-4
+  n_steps: 256
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  use_sde: true
+  sde_sample_freq: 4
+  policy_kwargs: "dict(log_std_init=-3.0, squash_output=True, net_arch=[64, 64])"
+
+# From scratch, randomised plants: 48.2 +- 3.1 held-out (-49%), 5 seeds. The observations are
+# normalised too: the random task's initial slope rates reach 40 observation units.
+RiserVessel3DRandom-v1: &random
+  <<: *scratch
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+  ent_coef: 0.001
+
+# Residual on the adaptive law (no action repeat: the law acts every 0.1 s period), 1M env steps:
+# -11.9% +- 6.3% vs the law (3 seeds). The bar (-30%) is not met: results/README.md.
+RiserVessel3DResidual-v1:
+  <<: *scratch
+  n_timesteps: 1000000
+  env_wrapper: null
+  env_kwargs:
+    alpha: 0.5
+    base: adaptive
+
+# Residual on the adaptive law, randomised plants: -25.2% (1 seed).
+RiserVessel3DRandomResidual-v1:
+  <<: *random
+  n_timesteps: 1000000
+  env_wrapper: null
+  env_kwargs:
+    alpha: 0.5
+    base: adaptive

@@ -1,0 +1,61 @@
+# SAC training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
+# them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
+# These are the best settings measured so far, NOT working recipes: SAC from scratch still
+# diverges on the nominal task, and residual SAC does not beat the adaptive law
+# (results/README.md, "SAC and TD3 from scratch"). n_timesteps counts agent steps: 30000
+# decisions of 1 s are 300k env steps.
+
+# From scratch: the parts of the PPO recipe that apply (1 s decisions, reward normalisation,
+# quiet gSDE exploration resampled every 4 decisions).
+RiserVessel3D-v1: &scratch
+  n_envs: 8
+  n_timesteps: 30000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': False, 'norm_reward': True}"
+  env_wrapper:
+    - riser_gym.wrappers.ActionRepeat:
+        repeat: 10
+  learning_rate: 3.0e-4
+  buffer_size: 200000
+  learning_starts: 1000
+  batch_size: 256
+  tau: 0.005
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  ent_coef: auto
+  target_entropy: -3.0
+  use_sde: true
+  sde_sample_freq: 4
+  policy_kwargs: "dict(log_std_init=-3.0, net_arch=[64, 64])"
+
+RiserVessel3DRandom-v1:
+  <<: *scratch
+  normalize: "{'norm_obs': True, 'norm_reward': True}"
+
+# Residual on the adaptive law: alpha 0.2 (at 0.5 SAC's white exploration noise costs too much
+# rate penalty), agents/config.py's defaults, 300k env steps.
+RiserVessel3DResidual-v1: &residual
+  n_envs: 8
+  n_timesteps: 300000
+  policy: MlpPolicy
+  normalize: false
+  env_kwargs:
+    alpha: 0.2
+    base: adaptive
+  learning_rate: 3.0e-4
+  buffer_size: 200000
+  learning_starts: 2000
+  batch_size: 256
+  tau: 0.005
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  ent_coef: auto
+  target_entropy: -3.0
+  use_sde: false
+  sde_sample_freq: -1
+  policy_kwargs: "dict(log_std_init=-3.0, net_arch=[64, 64])"
+
+RiserVessel3DRandomResidual-v1:
+  <<: *residual

@@ -1,0 +1,152 @@
+"""Training recipes kept as data: ``agents/hyperparams/<algo>.yml``, in rl-baselines3-zoo's format.
+
+One entry per registered id (from scratch: the task's id; residual: the task's residual id,
+``riser_gym.RESIDUAL_ENV_IDS``), with a ``default`` entry where one is given. rl-zoo3 reads the
+files as they are (``--conf-file``); ``train.py --recipe`` reads the same entries through
+:func:`load_recipe`, which turns them into train.py's settings:
+
+===================================================  ==========================================
+entry                                                train.py
+===================================================  ==========================================
+``n_envs``, ``n_timesteps``                          ``--n-envs``, ``--timesteps``
+``normalize: "{'norm_obs': a, 'norm_reward': b}"``   ``--normalize``, ``--normalize-reward``
+``env_wrapper: riser_gym.wrappers.ActionRepeat``     ``--action-repeat`` (its ``repeat``)
+``frame_stack``                                      ``--history``
+``env_kwargs: {alpha, base, smoothing}`` (residual)  ``--alpha``, ``--base``, ``--smoothing``
+``policy_kwargs: "dict(...)"``                       ``--hp log_std_init=... squash_output=... net_arch=...``
+``noise_type: normal``, ``noise_std`` (TD3)          ``--hp action_noise_std=...``
+anything else                                        ``--hp key=value``
+===================================================  ==========================================
+
+PyYAML is imported only here, when a recipe is read.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+__all__ = ["RECIPE_DIR", "Recipe", "load_recipe", "recipe_key", "recipe_path"]
+
+RECIPE_DIR = Path(__file__).with_name("hyperparams")
+#: The entry keys that are not model keyword arguments (rl-zoo3 takes them out too).
+_SETTINGS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper", "frame_stack", "env_kwargs")
+_POLICY_KWARGS = ("log_std_init", "squash_output", "net_arch")
+_RESIDUAL_KWARGS = {"alpha": "alpha", "base": "base", "smoothing": "smoothing"}
+
+
+class Recipe(dict):
+    """train.py settings (``{dest: value}``, ``hyperparameters`` among them) read from one
+    entry; ``source`` names the file and the entry."""
+
+    source: str = ""
+
+
+def recipe_path(algo: str) -> Path:
+    return RECIPE_DIR / f"{algo}.yml"
+
+
+def recipe_key(env_id: str, residual: bool) -> str:
+    """The id whose entry a run uses: the task's own id, or its residual id."""
+    from riser_gym import ENV_IDS, RESIDUAL_ENV_IDS
+
+    if not residual:
+        return env_id
+    for residual_id, kwargs in RESIDUAL_ENV_IDS.items():  # a residual id has its task's kwargs
+        if env_id in ENV_IDS and kwargs == ENV_IDS[env_id]:
+            return residual_id
+    raise ValueError(f"no residual id for env {env_id!r}: a recipe exists for {sorted(RESIDUAL_ENV_IDS)}")
+
+
+def _literal(text, what: str):
+    """A Python literal, or ``dict(key=literal, ...)`` as rl-zoo3 writes policy kwargs."""
+    if not isinstance(text, str):
+        return text
+    node = ast.parse(text, mode="eval").body
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "dict" and not node.args:
+        return {kw.arg: ast.literal_eval(kw.value) for kw in node.keywords}
+    try:
+        return ast.literal_eval(node)
+    except ValueError as error:
+        raise ValueError(f"{what}: {text!r} is not a literal or dict(...) of literals") from error
+
+
+def _action_repeat(wrappers, source: str) -> int:
+    if wrappers is None:
+        return 1
+    wrappers = wrappers if isinstance(wrappers, list) else [wrappers]
+    repeat = 1
+    for wrapper in wrappers:
+        name, kwargs = next(iter(wrapper.items())) if isinstance(wrapper, dict) else (wrapper, {})
+        if name != "riser_gym.wrappers.ActionRepeat":
+            raise ValueError(
+                f"{source}: env_wrapper {name!r} is not one train.py knows (riser_gym.wrappers.ActionRepeat)"
+            )
+        repeat *= int((kwargs or {}).get("repeat", 10))
+    return repeat
+
+
+def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None = None) -> Recipe:
+    """The recipe of ``algo`` for ``env_id`` (from scratch or ``residual``) as train.py settings."""
+    import yaml
+
+    path = Path(path) if path is not None else recipe_path(algo)
+    if not path.is_file():
+        raise ValueError(f"no recipe file {path} for algo {algo!r}")
+    entries = yaml.safe_load(path.read_text()) or {}
+    key = recipe_key(env_id, residual)
+    name = key if key in entries else "default" if "default" in entries else None
+    if name is None:
+        raise ValueError(f"{path} has no entry for {key} (and no default entry)")
+    entry = dict(entries[name])
+    source = f"{path.name}: {name}"
+    if entry.get("policy", "MlpPolicy") != "MlpPolicy":
+        raise ValueError(f"{source}: policy must be MlpPolicy, got {entry['policy']!r}")
+    recipe = Recipe()
+    recipe.source = source
+    if "n_envs" in entry:
+        recipe["n_envs"] = int(entry["n_envs"])
+    if "n_timesteps" in entry:
+        recipe["timesteps"] = int(float(entry["n_timesteps"]))
+    normalize = _literal(entry.get("normalize", False), f"{source}: normalize")
+    if isinstance(normalize, dict):
+        recipe["normalize"] = bool(normalize.get("norm_obs", True))
+        recipe["normalize_reward"] = bool(normalize.get("norm_reward", True))
+    else:
+        recipe["normalize"] = recipe["normalize_reward"] = bool(normalize)
+    recipe["action_repeat"] = _action_repeat(entry.get("env_wrapper"), source)
+    recipe["history"] = int(entry.get("frame_stack", 1))
+    for key, value in (entry.get("env_kwargs") or {}).items():
+        if not residual or key not in _RESIDUAL_KWARGS:
+            raise ValueError(f"{source}: env_kwargs {key!r} is not a residual setting train.py knows")
+        recipe[_RESIDUAL_KWARGS[key]] = value
+    hyperparameters = {key: value for key, value in entry.items() if key not in _SETTINGS}
+    policy_kwargs = _literal(hyperparameters.pop("policy_kwargs", {}), f"{source}: policy_kwargs")
+    for key, value in policy_kwargs.items():
+        if key not in _POLICY_KWARGS:
+            raise ValueError(f"{source}: policy_kwargs {key!r} is not one train.py knows {_POLICY_KWARGS}")
+        hyperparameters[key] = value
+    if "noise_type" in hyperparameters:
+        if hyperparameters.pop("noise_type") != "normal":
+            raise ValueError(f"{source}: noise_type must be 'normal'")
+        hyperparameters["action_noise_std"] = hyperparameters.pop("noise_std")
+    recipe["hyperparameters"] = _typed(algo, hyperparameters, source)
+    return recipe
+
+
+def _typed(algo: str, hyperparameters: dict, source: str) -> dict:
+    """The entry's hyperparameters typed and range-checked as ``--hp`` values are (YAML reads
+    ``3e-4`` as a string, for one)."""
+    import json
+
+    from agents.config import parse_overrides
+
+    def text(value) -> str:
+        if isinstance(value, bool):
+            return str(value).lower()
+        return json.dumps(list(value)) if isinstance(value, (list, tuple)) else str(value)
+
+    try:
+        return parse_overrides(algo, [f"{key}={text(value)}" for key, value in hyperparameters.items()])
+    except ValueError as error:
+        raise ValueError(f"{source}: {error}") from None

@@ -1,0 +1,39 @@
+"""Gymnasium wrappers for agents that decide less often than the task's 0.1 s control period.
+
+:class:`ActionRepeat` is the single-env form of the SB3 adapter's ``action_repeat``
+(:mod:`riser_gym.envs.sb3`), for RL code that builds its own envs from ``gym.make`` (rl-zoo3's
+``env_wrapper``, CleanRL, torchrl): one ``step`` holds the action for ``repeat`` control
+periods, returns the observation after the last of them and the sum of their rewards, and stops
+early where the episode ends. The cost parts of ``info`` are summed over the periods, the other
+entries are the last period's. An episode's total reward (the benchmark's score) is the same sum
+of 0.1 s rewards as without the wrapper, so a policy trained with it is scored on the plain task.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+from riser_gym.checks import check_integer
+from riser_gym.envs.task import COST_KEYS
+
+__all__ = ["ActionRepeat"]
+
+
+class ActionRepeat(gym.Wrapper):
+    """Hold each action for ``repeat`` (>= 1) control periods of the wrapped env."""
+
+    def __init__(self, env: gym.Env, repeat: int = 10) -> None:
+        super().__init__(env)
+        check_integer("repeat", repeat, 1)
+        self.repeat = int(repeat)
+
+    def step(self, action):
+        total, costs = 0.0, dict.fromkeys(COST_KEYS, 0.0)
+        for _ in range(self.repeat):
+            obs, reward, terminated, truncated, info = self.env.step(action)
+            total += float(reward)
+            for key in COST_KEYS:
+                costs[key] += float(info[key])
+            if terminated or truncated:
+                break
+        return obs, total, terminated, truncated, {**info, **costs}

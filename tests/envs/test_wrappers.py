@@ -1,0 +1,72 @@
+"""riser_gym.wrappers.ActionRepeat: the single-env form of the SB3 adapter's action_repeat."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import riser_gym  # noqa: F401  (registers the ids)
+from riser_gym.envs.task import COST_KEYS
+from riser_gym.wrappers import ActionRepeat
+
+ENV = "RiserVessel3DRandom-v1"
+
+
+@pytest.mark.parametrize("crash", [False, True], ids=["time-limit", "crash"])
+def test_action_repeat_equals_the_sb3_adapters_step_for_step(crash):
+    """Same seed, same actions: the same observations, summed rewards and cost parts, and the
+    episode ends at the same agent step (a crash within a repeat stops it there)."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    k, seed = 4, 7
+    kwargs = {"max_episode_steps": 90, **({"displacement_limit": 10.6} if crash else {})}
+    wrapped = ActionRepeat(gym.make(ENV, **kwargs), repeat=k)
+    adapter = make_sb3_vec_env(ENV, num_envs=1, action_repeat=k, **kwargs)
+    adapter.seed(seed)
+    obs_w, _ = wrapped.reset(seed=seed)
+    obs_a = adapter.reset()
+    np.testing.assert_array_equal(obs_w, obs_a[0])
+    rng = np.random.default_rng(0)
+    steps = 0
+    while True:
+        action = np.full(3, 1.0, np.float32) if crash else rng.uniform(-0.3, 0.3, 3).astype(np.float32)
+        obs_w, reward_w, terminated, truncated, info_w = wrapped.step(action)
+        obs_a, reward_a, dones, infos = adapter.step(action[None])
+        steps += 1
+        assert bool(dones[0]) == (terminated or truncated)
+        np.testing.assert_allclose(reward_w, reward_a[0], rtol=1e-6)  # the adapter's rewards are float32
+        for key in COST_KEYS:
+            np.testing.assert_allclose(info_w[key], infos[0][key], rtol=1e-12)
+        if dones[0]:
+            np.testing.assert_array_equal(obs_w, infos[0]["terminal_observation"])
+            assert info_w["termination_code"] == infos[0]["termination_code"] == (1 if crash else 0)
+            break
+        np.testing.assert_array_equal(obs_w, obs_a[0])
+    assert (steps < 90 // k) if crash else steps == -(-90 // k)  # 23 agent steps: the last holds 2 periods
+
+
+def test_action_repeat_keeps_the_score_of_the_plain_task():
+    """The episode's total reward under a held action is the plain 0.1 s task's."""
+    plain, wrapped = gym.make(ENV), ActionRepeat(gym.make(ENV), repeat=10)
+    plain.reset(seed=3)
+    wrapped.reset(seed=3)
+    action = np.array([0.05, -0.02, 0.0], np.float32)
+    score_plain = score_wrapped = 0.0
+    done = False
+    while not done:
+        *_, reward, terminated, truncated, _ = plain.step(action)
+        score_plain += reward
+        done = terminated or truncated
+    done = False
+    while not done:
+        *_, reward, terminated, truncated, _ = wrapped.step(action)
+        score_wrapped += reward
+        done = terminated or truncated
+    assert score_wrapped == pytest.approx(score_plain, rel=1e-12)
+
+
+@pytest.mark.parametrize("repeat", [0, -1, 2.5, True])
+def test_action_repeat_refuses_a_repeat_that_is_not_a_positive_integer(repeat):
+    with pytest.raises(ValueError, match="repeat must be an integer >= 1"):
+        ActionRepeat(gym.make(ENV), repeat=repeat)
