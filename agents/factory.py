@@ -89,14 +89,14 @@ def make_vec_env(
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
         venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing, base=POLICY_NAMES[base].from_env(venv))
+    if history > 1:  # below the normaliser: off-policy agents store its original (stacked) obs
+        venv = VecFrameStack(venv, n_stack=history)
     if (normalize or normalize_reward) and normalize_stats is not None:
         venv = VecNormalize.load(str(normalize_stats), venv)
         venv.training = False
         venv.norm_reward = normalize_reward  # a saved file may have it on; evaluation never does
     elif normalize or normalize_reward:
         venv = VecNormalize(venv, norm_obs=normalize, norm_reward=normalize_reward, clip_obs=10.0, gamma=gamma)
-    if history > 1:
-        venv = VecFrameStack(venv, n_stack=history)
     return venv
 
 

@@ -224,6 +224,19 @@ def test_training_saves_and_reloads(tmp_path, algo):
     assert actions.shape == (2, 3) and np.all(np.abs(actions) <= 1)
 
 
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_history_with_normalisation_trains_and_evaluates(tmp_path, algo):
+    """A stack of observations under VecNormalize: off-policy agents store the normaliser's
+    original observation, which must be the stacked one (the stack sits below the normaliser;
+    it sat above it once, and SAC failed on its first transition)."""
+    out = _train(tmp_path, algo, "--history", "3", "--normalize", "--normalize-reward")
+    model = ALGORITHM_CLASSES[algo].load(out / "final_model.zip", device="cpu")
+    assert model.observation_space.shape == (3 * 15,)  # residual: [obs, base action], 3 deep
+    evaluate.main(["--env", ENV, "--policies", str(out), "--episodes", "2", "--out", str(tmp_path / "eval")])
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
+    assert np.isfinite(summary["policies"][out.name]["score"]["mean"])
+
+
 def test_resume_continues_the_step_count(tmp_path):
     out = _train(tmp_path, "sac")
     # the same run, as if it had been asked for 512 steps and interrupted after 256
