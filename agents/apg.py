@@ -111,10 +111,15 @@ def train(
     env_kwargs: dict | None = None,
     log=print,
     residual_alpha: float | None = None,
+    base: str = "adaptive",
 ) -> tuple[torch.nn.Sequential, list[dict]]:
     """Train an MLP policy by truncated BPTT; return it and the curve (cost per window). With
-    ``residual_alpha``, the residual form: the action is ``clip(adaptive_law(obs) + alpha *
-    mlp(obs), -1, 1)`` (the paper's law, its states advancing as when it runs alone)."""
+    ``residual_alpha``, the residual form: the action is ``clip(base_law(obs) + alpha *
+    mlp(obs), -1, 1)``, ``base`` a name of :data:`baselines.residual.BASE_LAWS` (default the
+    paper's adaptive law; its states advance as when it runs alone)."""
+    from baselines.residual import base_law_class
+
+    base_class = base_law_class(base)  # a bad name fails before any work
     torch.manual_seed(seed)
     policy = make_mlp(hidden)
     optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
@@ -131,18 +136,16 @@ def train(
         observation = task.observe(previous, previous)
         observation[:, 6:] = 0.0  # the first observation has no rates (the riser starts at rest)
         previous_action = None
-        base = None
+        law = None
         if residual_alpha is not None:
-            from baselines.adaptive import AdaptiveRobustController
-
-            base = AdaptiveRobustController.from_env(vec)
-            base_action = _base_action(base, observation, True)
+            law = base_class.from_env(vec)
+            base_action = _base_action(law, observation, True)
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
             total = torch.zeros((), dtype=torch.float64)
             for _ in range(window):
                 action = policy(observation)
-                if base is not None:
+                if law is not None:
                     action = torch.clamp(base_action + residual_alpha * action, -1.0, 1.0)
                 x, v, force, steps = torch_backend.advance(
                     x,
@@ -159,8 +162,8 @@ def train(
                 total = total + task.cost(x, action, previous_action).mean()
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
-                if base is not None:
-                    base_action = _base_action(base, observation, False)
+                if law is not None:
+                    base_action = _base_action(law, observation, False)
             optimizer.zero_grad()
             (total / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
@@ -201,11 +204,11 @@ class APGPolicy:
         alpha = config.get("residual_alpha")
         if alpha is None:
             return cls(policy)
-        from baselines.adaptive import AdaptiveRobustController
+        from baselines.residual import base_law
 
         if env is None:
             raise ValueError(f"{run_dir} is a residual policy: load it with the env its base law runs on")
-        return cls(policy, AdaptiveRobustController.from_env(env), alpha)
+        return cls(policy, base_law(config.get("base", "adaptive"), env), alpha)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
         obs = np.asarray(observation, dtype=np.float64)
@@ -220,6 +223,8 @@ class APGPolicy:
 
 
 def main(argv: list[str] | None = None) -> None:
+    from baselines.residual import BASE_LAWS
+
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="RiserVessel3D-v1")
     parser.add_argument("--iterations", type=int, default=200, help="updates (windows) (default: 200)")
@@ -231,7 +236,13 @@ def main(argv: list[str] | None = None) -> None:
         "--residual-alpha",
         type=float,
         default=None,
-        help="train the residual form on the adaptive law, with this alpha in (0, 1]",
+        help="train the residual form on the base law (--base), with this alpha in (0, 1]",
+    )
+    parser.add_argument(
+        "--base",
+        default="adaptive",
+        choices=sorted(BASE_LAWS),
+        help="the law a residual policy corrects (default: adaptive, the paper's law)",
     )
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
@@ -250,6 +261,7 @@ def main(argv: list[str] | None = None) -> None:
         args.lr,
         args.seed,
         residual_alpha=args.residual_alpha,
+        base=args.base,
     )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -259,6 +271,8 @@ def main(argv: list[str] | None = None) -> None:
         "hidden": list(hidden),
         **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha")},
     }
+    if args.residual_alpha is not None:
+        config["base"] = args.base
     (out / "apg.json").write_text(json.dumps(config, indent=1))
     (out / "curve.json").write_text(json.dumps(curve, indent=1))
     print(f"wrote {out}/apg.pt, apg.json, curve.json")
