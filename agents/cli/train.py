@@ -117,7 +117,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--recipe",
-        action="store_true",
+        action=argparse.BooleanOptionalAction,
+        default=False,
         help="take the settings this command does not give (n_envs, budget, normalisation, action "
         "repeat, hyperparameters; zero-init on) from the recipe of the algorithm for this task, "
         "agents/hyperparams/<algo>.yml (rl-zoo3's format; a residual agent: the residual id's entry)",
@@ -496,8 +497,11 @@ def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
                 if config["hyperparameters"].get(key) != given:
                     conflicts.append(f"--hp {key}={given} (the run has {config['hyperparameters'].get(key)})")
         elif dest == "recipe":
-            if not config.get("recipe"):
-                conflicts.append("--recipe (the run was not started from a recipe)")
+            if bool(config.get("recipe")) != value:
+                conflicts.append(
+                    f"{'--recipe' if value else '--no-recipe'} (the run was "
+                    f"{'started from ' + config['recipe'] if config.get('recipe') else 'not started from a recipe'})"
+                )
         elif dest == "env_kwargs":
             if json.loads(value) != config["env_kwargs"]:
                 conflicts.append(f"--env-kwargs {value} (the run has {json.dumps(config['env_kwargs'])})")
