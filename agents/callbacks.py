@@ -17,7 +17,7 @@ from stable_baselines3.common.vec_env import unwrap_vec_normalize
 from agents import checkpoints
 from agents.checkpoints import env_state
 from agents.evaluation import run_episodes
-from agents.factory import POLICY_NAMES, ActionRepeatPolicy, make_vec_env
+from agents.factory import POLICY_NAMES, ActionRepeatPolicy, agent_stack, make_vec_env
 
 __all__ = ["RunCallback", "atomic_model_save", "random_state", "set_random_state"]
 
@@ -114,17 +114,7 @@ class RunCallback(BaseCallback):
             venv = make_vec_env(self.config["env"], k, **kwargs)
             metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, self.config["eval_seed"])
             self.baseline_score = float(np.mean(metrics["score"]))
-        venv = make_vec_env(
-            self.config["env"],
-            k,
-            residual=self.config["residual"],
-            alpha=self.config["alpha"],
-            history=self.config["history"],
-            normalize=self.config["normalize"],
-            smoothing=self.config.get("smoothing", 0.0),
-            base=self.config.get("base", "adaptive"),
-            **kwargs,
-        )
+        venv = make_vec_env(self.config["env"], k, **agent_stack(self.config), **kwargs)
         training_norm = self.model.get_vec_normalize_env()
         if training_norm is not None and self.config["normalize"]:  # evaluate with the statistics learnt so far
             eval_norm = unwrap_vec_normalize(venv)

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
-from stable_baselines3.common.vec_env import VecEnv, VecFrameStack, VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStack, VecMonitor, VecNormalize
 
 from agents.config import ALGORITHMS
 from agents.residual import ResidualVecEnv
@@ -57,6 +57,7 @@ def make_vec_env(
     gamma: float = 0.99,
     action_repeat: int = 1,
     monitor: bool = False,
+    previous_action: bool = False,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -89,6 +90,8 @@ def make_vec_env(
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
         venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing, base=POLICY_NAMES[base].from_env(venv))
+    if previous_action:
+        venv = PreviousActionVecEnv(venv)
     if history > 1:  # below the normaliser: off-policy agents store its original (stacked) obs
         venv = VecFrameStack(venv, n_stack=history)
     if (normalize or normalize_reward) and normalize_stats is not None:
@@ -98,6 +101,56 @@ def make_vec_env(
     elif normalize or normalize_reward:
         venv = VecNormalize(venv, norm_obs=normalize, norm_reward=normalize_reward, clip_obs=10.0, gamma=gamma)
     return venv
+
+
+def agent_stack(config: dict) -> dict:
+    """The agent-side settings of :func:`make_vec_env` that a run's ``config.json`` fixes: the
+    same stack in training, in the periodic evaluation and in ``evaluate.py``."""
+    return {
+        "residual": config["residual"],
+        "alpha": config["alpha"],
+        "history": config["history"],
+        "normalize": config.get("normalize", False),
+        "smoothing": config.get("smoothing", 0.0),
+        "base": config.get("base", "adaptive"),
+        "previous_action": config.get("previous_action", False),
+    }
+
+
+class PreviousActionVecEnv(VecEnvWrapper):
+    """The agent's observation extended by its own previous action (zero at an episode's start).
+
+    The task's rate cost ``w_du |a_k - a_{k-1}|^2`` depends on the previous action, which the 12
+    sensor signals do not show: without it a critic ``Q(obs, a)`` cannot tell what an action
+    costs at once, and SAC's critics ranked the states backwards (negative correlation with the
+    realised returns, ``results/diagnostics/sac_critic.py``). Agent-side: the task and its score
+    are unchanged."""
+
+    def __init__(self, venv: VecEnv) -> None:
+        from gymnasium import spaces
+
+        space, n = venv.observation_space, venv.action_space.shape[0]
+        low = np.concatenate([space.low, -np.ones(n, dtype=np.float32)])
+        high = np.concatenate([space.high, np.ones(n, dtype=np.float32)])
+        super().__init__(venv, observation_space=spaces.Box(low, high, dtype=np.float32))
+        self._previous = np.zeros((venv.num_envs, n), dtype=np.float32)
+        self._actions = self._previous.copy()
+
+    def reset(self) -> np.ndarray:
+        self._previous[:] = 0.0
+        return np.concatenate([self.venv.reset(), self._previous], axis=1)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.clip(np.asarray(actions, dtype=np.float32), -1.0, 1.0)
+        self.venv.step_async(actions)
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        for e in np.flatnonzero(dones):
+            if "terminal_observation" in infos[e]:
+                infos[e]["terminal_observation"] = np.concatenate([infos[e]["terminal_observation"], self._actions[e]])
+        self._previous[:] = np.where(dones[:, None], 0.0, self._actions)
+        return np.concatenate([obs, self._previous], axis=1), rewards, dones, infos
 
 
 class ActionRepeatPolicy:
@@ -248,18 +301,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     config = read_run_config(run_dir)
     merged_kwargs = dict(config.get("env_kwargs") or {})
     merged_kwargs.update(env_kwargs or {})
-    venv = make_vec_env(
-        env_id,
-        n_envs,
-        merged_kwargs,
-        residual=config["residual"],
-        alpha=config["alpha"],
-        history=config["history"],
-        normalize=config.get("normalize", False),
-        normalize_stats=stats,
-        smoothing=config.get("smoothing", 0.0),
-        base=config.get("base", "adaptive"),
-    )
+    venv = make_vec_env(env_id, n_envs, merged_kwargs, normalize_stats=stats, **agent_stack(config))
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     repeat = int(config.get("action_repeat", 1))
     return (ActionRepeatPolicy(model, repeat) if repeat > 1 else model), venv

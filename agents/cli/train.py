@@ -99,6 +99,12 @@ def build_parser() -> argparse.ArgumentParser:
         "the score stays the 0.1 s task's (default: 1)",
     )
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
+    parser.add_argument(
+        "--previous-action",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="append the agent's previous action to its observation: the rate cost depends on it (default: off)",
+    )
     parser.add_argument("--timesteps", type=int, default=30_000, help="total env steps (default: 30000)")
     parser.add_argument("--seed", type=int, default=0, help="training seed, in [0, 10000) (default: 0)")
     parser.add_argument("--n-envs", type=int, default=8, help="parallel envs in the batch (default: 8)")
@@ -200,6 +206,7 @@ def validate(args: argparse.Namespace) -> dict:
         "residual": args.residual,
         "alpha": args.alpha,
         "history": args.history,
+        "previous_action": args.previous_action,
         "normalize": args.normalize,
         "normalize_reward": args.normalize_reward,
         "action_repeat": args.action_repeat,
@@ -329,22 +336,17 @@ class StopRequest:
 def build(config: dict):
     """The run's training env stack and a fresh model (nothing written yet): every setting
     that SB3 or the env refuses fails here, before the run directory is touched."""
-    from agents.factory import make_model, make_vec_env
+    from agents.factory import agent_stack, make_model, make_vec_env
 
     venv = make_vec_env(
         config["env"],
         config["n_envs"],
         config["env_kwargs"],
-        residual=config["residual"],
-        alpha=config["alpha"],
-        history=config["history"],
-        normalize=config.get("normalize", False),
         normalize_reward=config.get("normalize_reward", False),
         action_repeat=config.get("action_repeat", 1),
         monitor=True,
         gamma=config["hyperparameters"].get("gamma", 0.99),
-        smoothing=config.get("smoothing", 0.0),
-        base=config.get("base", "adaptive"),
+        **agent_stack(config),
     )
     zero_init = config.get("zero_init", config["residual"])
     model = make_model(

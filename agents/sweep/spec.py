@@ -19,6 +19,7 @@ TRAIN_KEYS = {
     "action_repeat",
     "zero_init",
     "recipe",
+    "previous_action",
     "timesteps",
     "seed",
     "n_envs",

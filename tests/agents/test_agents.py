@@ -224,17 +224,49 @@ def test_training_saves_and_reloads(tmp_path, algo):
     assert actions.shape == (2, 3) and np.all(np.abs(actions) <= 1)
 
 
-@pytest.mark.parametrize("algo", ["ppo", "sac"])
-def test_history_with_normalisation_trains_and_evaluates(tmp_path, algo):
+@pytest.mark.parametrize(("algo", "extra", "size"), [("ppo", [], 3 * 15), ("sac", ["--previous-action"], 3 * 18)])
+def test_history_with_normalisation_trains_and_evaluates(tmp_path, algo, extra, size):
     """A stack of observations under VecNormalize: off-policy agents store the normaliser's
     original observation, which must be the stacked one (the stack sits below the normaliser;
-    it sat above it once, and SAC failed on its first transition)."""
-    out = _train(tmp_path, algo, "--history", "3", "--normalize", "--normalize-reward")
+    it sat above it once, and SAC failed on its first transition). With the previous action
+    observed too, evaluate.py rebuilds the same stack."""
+    out = _train(tmp_path, algo, "--history", "3", "--normalize", "--normalize-reward", *extra)
     model = ALGORITHM_CLASSES[algo].load(out / "final_model.zip", device="cpu")
-    assert model.observation_space.shape == (3 * 15,)  # residual: [obs, base action], 3 deep
+    assert model.observation_space.shape == (size,)  # residual: [obs, base action(, previous action)] x 3
     evaluate.main(["--env", ENV, "--policies", str(out), "--episodes", "2", "--out", str(tmp_path / "eval")])
     summary = json.loads((tmp_path / "eval" / "summary.json").read_text())
     assert np.isfinite(summary["policies"][out.name]["score"]["mean"])
+
+
+def test_previous_action_is_observed_and_cleared_at_each_episode_start():
+    """[obs, the agent's previous action]: zero after a reset and after an episode ends (also in
+    the terminal observation, which holds the action that ended it); the task steps as without."""
+    kwargs = {"max_episode_steps": 3}
+    venv = make_vec_env(ENV, 2, kwargs, previous_action=True)
+    plain = make_vec_env(ENV, 2, kwargs)
+    venv.seed(4)
+    plain.seed(4)
+    obs, obs_plain = venv.reset(), plain.reset()
+    assert obs.shape == (2, 15) and venv.observation_space.shape == (15,)
+    np.testing.assert_array_equal(obs[:, :12], obs_plain)
+    np.testing.assert_array_equal(obs[:, 12:], 0.0)
+    rng = np.random.default_rng(0)
+    for step in range(1, 7):
+        action = rng.uniform(-1.5, 1.5, (2, 3)).astype(np.float32)  # beyond the bounds: the env clips
+        obs, reward, dones, infos = venv.step(action)
+        obs_plain, reward_plain, _, infos_plain = plain.step(action)
+        np.testing.assert_array_equal(obs[:, :12], obs_plain)
+        np.testing.assert_array_equal(reward, reward_plain)
+        if step % 3:
+            assert not dones.any()
+            np.testing.assert_array_equal(obs[:, 12:], np.clip(action, -1, 1))
+        else:
+            assert dones.all()
+            np.testing.assert_array_equal(obs[:, 12:], 0.0)
+            for e in range(2):
+                terminal = infos[e]["terminal_observation"]
+                np.testing.assert_array_equal(terminal[:12], infos_plain[e]["terminal_observation"])
+                np.testing.assert_array_equal(terminal[12:], np.clip(action[e], -1, 1))
 
 
 def test_resume_continues_the_step_count(tmp_path):
