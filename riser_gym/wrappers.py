@@ -1,22 +1,28 @@
-"""Gymnasium wrappers for agents that decide less often than the task's 0.1 s control period.
+"""Agent-side Gymnasium wrappers: the task and its score are unchanged under each.
 
-:class:`ActionRepeat` is the single-env form of the SB3 adapter's ``action_repeat``
-(:mod:`riser_gym.envs.sb3`), for RL code that builds its own envs from ``gym.make`` (rl-zoo3's
+:class:`ActionRepeat`, for agents that decide less often than the task's 0.1 s control period,
+is the single-env form of the SB3 adapter's ``action_repeat`` (:mod:`riser_gym.envs.sb3`), for
+RL code that builds its own envs from ``gym.make`` (rl-zoo3's
 ``env_wrapper``, CleanRL, torchrl): one ``step`` holds the action for ``repeat`` control
 periods, returns the observation after the last of them and the sum of their rewards, and stops
 early where the episode ends. The cost parts of ``info`` are summed over the periods, the other
 entries are the last period's. An episode's total reward (the benchmark's score) is the same sum
 of 0.1 s rewards as without the wrapper, so a policy trained with it is scored on the plain task.
+
+:class:`PreviousAction` appends the agent's previous action to the observation: the rate cost
+``w_du |a_k - a_{k-1}|^2`` depends on it, and the sensors do not show it. The form of
+``train.py --previous-action`` (``agents.factory.PreviousActionVecEnv``) for any library.
 """
 
 from __future__ import annotations
 
 import gymnasium as gym
+import numpy as np
 
 from riser_gym.checks import check_integer
 from riser_gym.envs.task import COST_KEYS
 
-__all__ = ["ActionRepeat"]
+__all__ = ["ActionRepeat", "PreviousAction"]
 
 
 class ActionRepeat(gym.Wrapper):
@@ -37,3 +43,25 @@ class ActionRepeat(gym.Wrapper):
             if terminated or truncated:
                 break
         return obs, total, terminated, truncated, {**info, **costs}
+
+
+class PreviousAction(gym.Wrapper):
+    """Observe ``[obs, previous action]``, the action clipped to the action space and zero at
+    each reset."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        space, action = env.observation_space, env.action_space
+        self.observation_space = gym.spaces.Box(
+            np.concatenate([space.low, action.low]), np.concatenate([space.high, action.high]), dtype=np.float32
+        )
+        self._zero = np.zeros(action.shape, dtype=np.float32)
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        return np.concatenate([obs, self._zero]).astype(np.float32), info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        held = np.clip(np.asarray(action, dtype=np.float32), self.action_space.low, self.action_space.high)
+        return np.concatenate([obs, held]).astype(np.float32), reward, terminated, truncated, info

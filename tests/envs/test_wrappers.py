@@ -70,3 +70,30 @@ def test_action_repeat_keeps_the_score_of_the_plain_task():
 def test_action_repeat_refuses_a_repeat_that_is_not_a_positive_integer(repeat):
     with pytest.raises(ValueError, match="repeat must be an integer >= 1"):
         ActionRepeat(gym.make(ENV), repeat=repeat)
+
+
+def test_previous_action_equals_the_sb3_stacks_step_for_step():
+    """riser_gym.wrappers.PreviousAction == train.py --previous-action's PreviousActionVecEnv."""
+    from agents.factory import make_vec_env
+    from riser_gym.wrappers import PreviousAction
+
+    kwargs = {"max_episode_steps": 4}
+    wrapped = PreviousAction(gym.make(ENV, **kwargs))
+    stack = make_vec_env(ENV, 1, kwargs, previous_action=True)
+    stack.seed(5)
+    obs_w, _ = wrapped.reset(seed=5)
+    obs_s = stack.reset()
+    assert wrapped.observation_space.shape == stack.observation_space.shape == (15,)
+    np.testing.assert_array_equal(obs_w, obs_s[0])
+    rng = np.random.default_rng(1)
+    for step in range(1, 9):
+        action = rng.uniform(-1.2, 1.2, 3).astype(np.float32)
+        obs_w, reward_w, terminated, truncated, _ = wrapped.step(action)
+        obs_s, reward_s, dones, infos = stack.step(action[None])
+        np.testing.assert_allclose(reward_w, reward_s[0], rtol=1e-6)
+        if dones[0]:
+            assert truncated and step % 4 == 0
+            np.testing.assert_array_equal(obs_w, infos[0]["terminal_observation"])
+            obs_w, _ = wrapped.reset()
+        np.testing.assert_array_equal(obs_w, obs_s[0])
+    assert wrapped.observation_space.contains(obs_w)
