@@ -100,6 +100,22 @@ def _base_action(base, observation: torch.Tensor, episode_start: bool) -> torch.
     return torch.as_tensor(np.asarray(action, dtype=np.float64))
 
 
+def pd_action(law, observation: torch.Tensor) -> torch.Tensor:
+    """The PD law's action (:class:`baselines.classical.PDController`) in torch, differentiable
+    in the observation: ``clip((-kp d - kd d_dot) / limits, -1, 1)``."""
+    scales, limits = law.scales, torch.as_tensor(law.limits.vector())
+    displacement = observation[:, 0:3] * scales.displacement
+    velocity = observation[:, 6:9] * scales.velocity
+    force = -torch.as_tensor(law.kp) * displacement - torch.as_tensor(law.kd) * velocity
+    return torch.clamp(force / limits, -1.0, 1.0)
+
+
+#: Base laws with a differentiable torch form: the gradient then runs through the law's own
+#: response to the state (a strong feedback law, held constant, cancels what the residual does:
+#: measured, results/README.md). The others enter the gradient as constants.
+TORCH_LAWS = {"pd": pd_action}
+
+
 def train(
     env_id: str = "RiserVessel3D-v1",
     iterations: int = 200,
@@ -116,7 +132,8 @@ def train(
     """Train an MLP policy by truncated BPTT; return it and the curve (cost per window). With
     ``residual_alpha``, the residual form: the action is ``clip(base_law(obs) + alpha *
     mlp(obs), -1, 1)``, ``base`` a name of :data:`baselines.residual.BASE_LAWS` (default the
-    paper's adaptive law; its states advance as when it runs alone)."""
+    paper's adaptive law; its states advance as when it runs alone). A law of
+    :data:`TORCH_LAWS` is differentiated through; any other is a constant of the gradient."""
     from baselines.residual import base_law_class
 
     base_class = base_law_class(base)  # a bad name fails before any work
@@ -137,9 +154,10 @@ def train(
         observation[:, 6:] = 0.0  # the first observation has no rates (the riser starts at rest)
         previous_action = None
         law = None
+        torch_law = TORCH_LAWS.get(base)
         if residual_alpha is not None:
             law = base_class.from_env(vec)
-            base_action = _base_action(law, observation, True)
+            base_action = torch_law(law, observation) if torch_law else _base_action(law, observation, True)
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
             total = torch.zeros((), dtype=torch.float64)
@@ -163,7 +181,7 @@ def train(
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
                 if law is not None:
-                    base_action = _base_action(law, observation, False)
+                    base_action = torch_law(law, observation) if torch_law else _base_action(law, observation, False)
             optimizer.zero_grad()
             (total / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
@@ -182,6 +200,8 @@ def train(
             x, v, force, steps = x.detach(), v.detach(), force.detach(), steps.detach()
             observation, previous = observation.detach(), previous.detach()
             previous_action = previous_action.detach()
+            if law is not None and torch_law:  # the next window's graph starts at the detached state
+                base_action = torch_law(law, observation)
             if done >= iterations:
                 break
         vec.close()

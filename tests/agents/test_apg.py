@@ -106,3 +106,49 @@ def test_the_residual_form_starts_at_the_adaptive_law_and_learns_a_correction(tm
     with pytest.raises(ValueError, match="residual policy"):
         apg.APGPolicy.load(out)
     assert apg.APGPolicy.load(out, venv).alpha == 0.5
+
+
+@pytest.mark.parametrize("env_id", ["RiserVessel3D-v1", "RiserVessel3DRandom-v1"])
+def test_the_torch_pd_law_is_the_pd_controller(env_id):
+    """apg.pd_action (differentiated through in the residual on PD) equals PDController.predict
+    (float32 actions), saturation included, and has a gradient in the observation."""
+    from baselines.classical import PDController
+
+    vec = gym.make_vec(env_id, num_envs=8)
+    law = PDController.from_env(vec)
+    obs = np.random.default_rng(0).normal(0.0, 2.0, (8, 12)).astype(np.float32)
+    expected, _ = law.predict(obs)
+    observation = torch.as_tensor(obs, dtype=torch.float64).requires_grad_()
+    action = apg.pd_action(law, observation)
+    assert np.abs(expected).max() == 1.0 and (np.abs(expected) < 1).any()  # both regimes seen
+    np.testing.assert_allclose(action.detach().numpy(), expected, atol=1e-6)
+    action.sum().backward()
+    assert observation.grad[:, [0, 1, 2, 6, 7, 8]].abs().sum() > 0 and observation.grad[:, 3:6].eq(0).all()
+
+
+def test_the_residual_on_pd_learns_through_the_law_and_loads_with_its_base(tmp_path):
+    from agents.factory import make_vec_env
+
+    kwargs = {"max_episode_steps": 100}
+    policy, curve = apg.train(
+        "RiserVessel3DRandom-v1",
+        iterations=30,
+        batch=4,
+        window=20,
+        hidden=(16,),
+        lr=1e-2,
+        env_kwargs=kwargs,
+        log=lambda line: None,
+        residual_alpha=0.5,
+        base="pd",
+    )
+    costs = np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
+    assert np.isfinite(costs).all() and costs[-1].sum() < costs[0].sum()
+    out = tmp_path / "apg"
+    out.mkdir()
+    torch.save(policy.state_dict(), out / "apg.pt")
+    (out / "apg.json").write_text(json.dumps({"hidden": [16], "residual_alpha": 0.5, "base": "pd"}))
+    loaded = apg.APGPolicy.load(out, make_vec_env("RiserVessel3DRandom-v1", 2, kwargs))
+    assert type(loaded.base).__name__ == "PDController"
+    with pytest.raises(ValueError, match="base must be one of"):
+        apg.train("RiserVessel3D-v1", iterations=1, residual_alpha=0.5, base="nope")
