@@ -11,6 +11,7 @@ entry                                                train.py
 ``n_envs``, ``n_timesteps``                          ``--n-envs``, ``--timesteps``
 ``normalize: "{'norm_obs': a, 'norm_reward': b}"``   ``--normalize``, ``--normalize-reward``
 ``env_wrapper: riser_gym.wrappers.ActionRepeat``     ``--action-repeat`` (its ``repeat``)
+``env_wrapper: riser_gym.wrappers.PreviousAction``   ``--previous-action``
 ``frame_stack``                                      ``--history``
 ``env_kwargs: {alpha, base, smoothing}`` (residual)  ``--alpha``, ``--base``, ``--smoothing``
 ``policy_kwargs: "dict(...)"``                       ``--hp log_std_init=... squash_output=... net_arch=...``
@@ -71,19 +72,27 @@ def _literal(text, what: str):
         raise ValueError(f"{what}: {text!r} is not a literal or dict(...) of literals") from error
 
 
-def _action_repeat(wrappers, source: str) -> int:
-    if wrappers is None:
-        return 1
-    wrappers = wrappers if isinstance(wrappers, list) else [wrappers]
-    repeat = 1
+#: The agent-side wrappers train.py knows, as rl-zoo3 names them, and the setting each is.
+_WRAPPERS = {"riser_gym.wrappers.ActionRepeat": "action_repeat", "riser_gym.wrappers.PreviousAction": "previous_action"}
+
+
+def _wrappers(wrappers, source: str) -> dict:
+    """``{action_repeat, previous_action}`` of an ``env_wrapper`` entry (rl-zoo3 applies the list
+    in order, the first innermost: PreviousAction must come after ActionRepeat, as train.py
+    stacks them)."""
+    settings = {"action_repeat": 1, "previous_action": False}
+    wrappers = [] if wrappers is None else wrappers if isinstance(wrappers, list) else [wrappers]
     for wrapper in wrappers:
         name, kwargs = next(iter(wrapper.items())) if isinstance(wrapper, dict) else (wrapper, {})
-        if name != "riser_gym.wrappers.ActionRepeat":
-            raise ValueError(
-                f"{source}: env_wrapper {name!r} is not one train.py knows (riser_gym.wrappers.ActionRepeat)"
-            )
-        repeat *= int((kwargs or {}).get("repeat", 10))
-    return repeat
+        if name not in _WRAPPERS:
+            raise ValueError(f"{source}: env_wrapper {name!r} is not one train.py knows {sorted(_WRAPPERS)}")
+        if name.endswith("ActionRepeat"):
+            if settings["previous_action"]:
+                raise ValueError(f"{source}: env_wrapper lists PreviousAction before ActionRepeat")
+            settings["action_repeat"] *= int((kwargs or {}).get("repeat", 10))
+        else:
+            settings["previous_action"] = True
+    return settings
 
 
 def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None = None) -> Recipe:
@@ -114,7 +123,7 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
         recipe["normalize_reward"] = bool(normalize.get("norm_reward", True))
     else:
         recipe["normalize"] = recipe["normalize_reward"] = bool(normalize)
-    recipe["action_repeat"] = _action_repeat(entry.get("env_wrapper"), source)
+    recipe.update(_wrappers(entry.get("env_wrapper"), source))
     recipe["history"] = int(entry.get("frame_stack", 1))
     for key, value in (entry.get("env_kwargs") or {}).items():
         if not residual or key not in _RESIDUAL_KWARGS:

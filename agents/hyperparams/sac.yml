@@ -1,12 +1,16 @@
 # SAC training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
-# These are the best settings measured so far, NOT working recipes: SAC from scratch still
-# diverges on the nominal task, and residual SAC does not beat the adaptive law
-# (results/README.md, "SAC and TD3 from scratch"). n_timesteps counts agent steps: 30000
-# decisions of 1 s are 300k env steps.
+# n_timesteps counts agent steps: 30000 decisions of 1 s are 300k env steps. How the from-scratch
+# recipe was found (each of its changes measured): results/README.md, "Why SAC and TD3 fail here".
+# The residual entries are agents/config.py's defaults, not a working recipe: residual SAC does
+# not beat the adaptive law.
 
 # From scratch: the parts of the PPO recipe that apply (1 s decisions, reward normalisation,
-# quiet gSDE exploration resampled every 4 decisions).
+# quiet gSDE exploration resampled every 4 decisions), and three fixes for SAC, each measured:
+# no uniform-random warm-up (learning_starts 0: SB3's warm-up episodes score ~21 000, 90x zero
+# control), the entropy coefficient starting at 0.01 instead of SB3's 1 (the entropy bonus
+# outweighed the task's normalised cost), and the previous action observed (the rate cost
+# depends on it).
 RiserVessel3D-v1: &scratch
   n_envs: 8
   n_timesteps: 30000
@@ -15,15 +19,16 @@ RiserVessel3D-v1: &scratch
   env_wrapper:
     - riser_gym.wrappers.ActionRepeat:
         repeat: 10
+    - riser_gym.wrappers.PreviousAction
   learning_rate: 3.0e-4
   buffer_size: 200000
-  learning_starts: 1000
+  learning_starts: 0
   batch_size: 256
   tau: 0.005
   gamma: 0.99
   train_freq: 1
   gradient_steps: 2
-  ent_coef: auto
+  ent_coef: auto_0.01
   target_entropy: -3.0
   use_sde: true
   sde_sample_freq: 4

@@ -51,6 +51,7 @@ def _config(path: Path) -> dict:
 
 def _settings(config: dict) -> dict:
     keys = ("n_envs", "timesteps", "normalize", "normalize_reward", "action_repeat", "history", "hyperparameters")
+    keys += ("previous_action",) if "previous_action" in config else ()
     out = {key: config[key] for key in keys}
     if config["residual"]:
         out.update(alpha=config["alpha"], base=config["base"])
@@ -107,6 +108,10 @@ def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
     [
         ({"policy": "CnnPolicy"}, "policy must be MlpPolicy"),
         ({"env_wrapper": ["gymnasium.wrappers.TimeAwareObservation"]}, "is not one train.py knows"),
+        (
+            {"env_wrapper": ["riser_gym.wrappers.PreviousAction", {"riser_gym.wrappers.ActionRepeat": {"repeat": 10}}]},
+            "PreviousAction before ActionRepeat",
+        ),
         ({"gamma": 1.5}, "gamma must be in \\(0, 1\\]"),
         ({"learning_rat": 1e-3}, "--hp expects key=value with key one of"),
         ({"policy_kwargs": "dict(ortho_init=False)"}, "policy_kwargs 'ortho_init'"),
