@@ -114,9 +114,11 @@ def write_readme_table(headline: dict, readme: Path = ROOT / "README.md") -> Non
     readme.write_text(f"{head}{start}\n{readme_table(headline)}\n{end}{tail}")
 
 
-def aggregate(eval_dir: Path) -> dict:
+def aggregate(eval_dir: Path, reference_name: str = "adaptive") -> dict:
+    """Each policy group's score and its paired score relative to ``reference_name`` on the same
+    episodes (over the training seeds for an agent, over the episodes for a baseline)."""
     rows = list(csv.DictReader(open(eval_dir / "episodes.csv")))
-    reference = {int(r["seed"]): float(r["score"]) for r in rows if r["policy"] == "adaptive"}
+    reference = {int(r["seed"]): float(r["score"]) for r in rows if r["policy"] == reference_name}
     groups: dict[str, dict] = defaultdict(
         lambda: {"score": [], "relative": [], "chattering": [], "diverged": 0, "per_seed": defaultdict(list)}
     )
@@ -155,22 +157,27 @@ def main(dirs: list[str]) -> None:
         eval_dir = Path(d)
         summary = json.loads((eval_dir / "summary.json").read_text())
         result = aggregate(eval_dir)
+        versus_pd = aggregate(eval_dir, "pd")
+        for name, entry in result.items():
+            entry["relative_to_pd"] = versus_pd[name]["relative"]
         everything[summary["env"]] = result
         names = [n for n in ORDER if n in result] + sorted(n for n in result if n not in ORDER)
         lines = [
             f"### `{summary['env']}`: {summary['episodes']} held-out episodes (seeds "
             f"{summary['seeds'][0]}-{summary['seeds'][1]}) per policy and training seed",
             "",
-            "| policy | score (mean ± 95% CI) | vs adaptive law (paired, ± 95% CI) | CI over | per training seed | "
-            "chattering [N/s] | diverged |",
-            "|---|---|---|---|---|---|---|",
+            "| policy | score (mean ± 95% CI) | vs adaptive law (paired, ± 95% CI) | vs tuned PD (paired) | CI over "
+            "| per training seed (vs adaptive) | chattering [N/s] | diverged |",
+            "|---|---|---|---|---|---|---|---|",
         ]
         for n in names:
             e = result[n]
             rel = "reference" if n == "adaptive" else f"{100 * e['relative'][0]:+.1f}% ± {100 * e['relative'][1]:.1f}%"
+            pd_rel = e["relative_to_pd"]
+            rel_pd = "reference" if n == "pd" else f"{100 * pd_rel[0]:+.1f}% ± {100 * pd_rel[1]:.1f}%"
             seeds = ", ".join(f"{100 * v:+.0f}%" for v in e["per_seed_relative"].values()) or "-"
             lines.append(
-                f"| {n} | {e['score'][0]:.4g} ± {e['score'][1]:.2g} | {rel} | {e['samples']} | {seeds} | "
+                f"| {n} | {e['score'][0]:.4g} ± {e['score'][1]:.2g} | {rel} | {rel_pd} | {e['samples']} | {seeds} | "
                 f"{e['chattering']:.3g} | "
                 f"{e['diverged']}/{e['episodes']} |"
             )

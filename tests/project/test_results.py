@@ -50,6 +50,21 @@ def test_headline_is_on_registered_tasks_and_marks_diverged_episodes():
     assert "diverged" not in aggregate._cell(clean, False)
 
 
+def test_aggregate_pairs_each_policy_with_the_reference_on_the_same_episodes(tmp_path):
+    aggregate = _aggregate()
+    rows = ["policy,seed,score,chattering,diverged"]
+    for seed, (pd, adaptive) in zip((20000, 20001), ((50.0, 100.0), (20.0, 80.0)), strict=True):
+        rows += [f"pd,{seed},{pd},0,0", f"adaptive,{seed},{adaptive},0,0"]
+        rows += [f"agent_s0,{seed},{0.9 * pd},0,0", f"agent_s1,{seed},{1.1 * pd},0,0"]
+    (tmp_path / "episodes.csv").write_text("\n".join(rows) + "\n")
+    versus_pd = aggregate.aggregate(tmp_path, "pd")
+    assert versus_pd["agent"]["samples"] == "training seeds"
+    assert versus_pd["agent"]["relative"][0] == pytest.approx(0.0)  # -10 % and +10 % per seed
+    assert versus_pd["agent"]["per_seed_relative"] == pytest.approx({0: -0.1, 1: 0.1})
+    versus_adaptive = aggregate.aggregate(tmp_path)
+    assert versus_adaptive["pd"]["relative"][0] == pytest.approx((-0.5 - 0.75) / 2)
+
+
 def test_interval_of_identical_samples_is_exactly_zero():
     aggregate = _aggregate()
     mean, half = aggregate.interval([235.91564, 235.91564, 235.91564])
