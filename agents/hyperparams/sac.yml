@@ -1,6 +1,7 @@
 # SAC training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
-# n_timesteps counts agent steps: 30000 decisions of 1 s are 300k env steps. How the from-scratch
+# n_timesteps counts agent steps: 30000 decisions of 1 s are 300k env steps. The from-scratch
+# recipe works on the nominal task (no held-out episode diverged) and NOT on the random one. How the from-scratch
 # recipe was found (each of its changes measured): results/README.md, "Why SAC and TD3 fail here".
 # The residual entries are agents/config.py's defaults, not a working recipe: residual SAC does
 # not beat the adaptive law.
