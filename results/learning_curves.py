@@ -123,7 +123,8 @@ def main(argv=None) -> None:
     for group, (steps, mean, half, n) in curves.items():
         (line,) = ax.plot(steps, mean, marker=".", label=f"{group} ({n} seed{'s' if n > 1 else ''})")
         if n > 1:
-            ax.fill_between(steps, mean - half, mean + half, color=line.get_color(), alpha=0.2)
+            # the log axis cannot show an interval that reaches below zero: cut at a tenth of the mean
+            ax.fill_between(steps, np.maximum(mean - half, mean / 10), mean + half, color=line.get_color(), alpha=0.2)
     for name, value in lines.items():
         ax.axhline(value, linestyle="--", linewidth=1, color="gray")
         ax.text(ax.get_xlim()[0], value, f" {name} {value:.4g}", va="bottom", fontsize=8, color="gray")

@@ -73,6 +73,23 @@ def test_training_through_the_model_lowers_the_cost_and_evaluate_scores_it(tmp_p
     assert summary["apg"]["score"]["mean"] < summary["zero"]["score"]["mean"]
 
 
+def _short_residual_training(env_id: str, base: str):
+    """30 windows of 20 periods on 100-step episodes: the policy and its costs per episode batch."""
+    policy, curve = apg.train(
+        env_id,
+        iterations=30,
+        batch=4,
+        window=20,
+        hidden=(16,),
+        lr=1e-2,
+        env_kwargs={"max_episode_steps": 100},
+        log=lambda line: None,
+        residual_alpha=0.5,
+        base=base,
+    )
+    return policy, np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
+
+
 def test_the_residual_form_starts_at_the_adaptive_law_and_learns_a_correction(tmp_path):
     from agents.evaluation import run_episodes
     from agents.factory import POLICY_NAMES, make_vec_env
@@ -86,18 +103,7 @@ def test_the_residual_form_starts_at_the_adaptive_law_and_learns_a_correction(tm
         run_episodes(p, make_vec_env("RiserVessel3DRandom-v1", 2, kwargs), 7)[0]["score"] for p in (law, residual)
     ]
     np.testing.assert_array_equal(scores[0], scores[1])  # bit for bit the law, across the law's own states
-    policy, curve = apg.train(
-        "RiserVessel3D-v1",
-        iterations=30,
-        batch=4,
-        window=20,
-        hidden=(16,),
-        lr=1e-2,
-        env_kwargs=kwargs,
-        log=lambda line: None,
-        residual_alpha=0.5,
-    )
-    costs = np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
+    policy, costs = _short_residual_training("RiserVessel3D-v1", "adaptive")
     assert costs[-1].sum() < 0.98 * costs[0].sum()
     out = tmp_path / "apg"
     out.mkdir()
@@ -130,19 +136,7 @@ def test_the_residual_on_pd_learns_through_the_law_and_loads_with_its_base(tmp_p
     from agents.factory import make_vec_env
 
     kwargs = {"max_episode_steps": 100}
-    policy, curve = apg.train(
-        "RiserVessel3DRandom-v1",
-        iterations=30,
-        batch=4,
-        window=20,
-        hidden=(16,),
-        lr=1e-2,
-        env_kwargs=kwargs,
-        log=lambda line: None,
-        residual_alpha=0.5,
-        base="pd",
-    )
-    costs = np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
+    policy, costs = _short_residual_training("RiserVessel3DRandom-v1", "pd")
     assert np.isfinite(costs).all() and costs[-1].sum() < costs[0].sum()
     out = tmp_path / "apg"
     out.mkdir()
