@@ -137,6 +137,11 @@ def train(
     from baselines.residual import base_law_class
 
     base_class = base_law_class(base)  # a bad name fails before any work
+    torch_law = TORCH_LAWS.get(base)
+
+    def base_action_of(law, observation: torch.Tensor, episode_start: bool) -> torch.Tensor:
+        return torch_law(law, observation) if torch_law else _base_action(law, observation, episode_start)
+
     torch.manual_seed(seed)
     policy = make_mlp(hidden)
     optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
@@ -154,10 +159,9 @@ def train(
         observation[:, 6:] = 0.0  # the first observation has no rates (the riser starts at rest)
         previous_action = None
         law = None
-        torch_law = TORCH_LAWS.get(base)
         if residual_alpha is not None:
             law = base_class.from_env(vec)
-            base_action = torch_law(law, observation) if torch_law else _base_action(law, observation, True)
+            base_action = base_action_of(law, observation, True)
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
             total = torch.zeros((), dtype=torch.float64)
@@ -181,7 +185,7 @@ def train(
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
                 if law is not None:
-                    base_action = torch_law(law, observation) if torch_law else _base_action(law, observation, False)
+                    base_action = base_action_of(law, observation, False)
             optimizer.zero_grad()
             (total / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)

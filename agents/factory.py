@@ -127,13 +127,11 @@ class PreviousActionVecEnv(VecEnvWrapper):
     are unchanged."""
 
     def __init__(self, venv: VecEnv) -> None:
-        from gymnasium import spaces
+        from riser_gym.wrappers import previous_action_space
 
-        space, n = venv.observation_space, venv.action_space.shape[0]
-        low = np.concatenate([space.low, -np.ones(n, dtype=np.float32)])
-        high = np.concatenate([space.high, np.ones(n, dtype=np.float32)])
-        super().__init__(venv, observation_space=spaces.Box(low, high, dtype=np.float32))
-        self._previous = np.zeros((venv.num_envs, n), dtype=np.float32)
+        space = previous_action_space(venv.observation_space, venv.action_space)
+        super().__init__(venv, observation_space=space)
+        self._previous = np.zeros((venv.num_envs, venv.action_space.shape[0]), dtype=np.float32)
         self._actions = self._previous.copy()
 
     def reset(self) -> np.ndarray:

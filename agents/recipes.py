@@ -33,7 +33,7 @@ RECIPE_DIR = Path(__file__).with_name("hyperparams")
 #: The entry keys that are not model keyword arguments (rl-zoo3 takes them out too).
 _SETTINGS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper", "frame_stack", "env_kwargs")
 _POLICY_KWARGS = ("log_std_init", "squash_output", "net_arch")
-_RESIDUAL_KWARGS = {"alpha": "alpha", "base": "base", "smoothing": "smoothing"}
+_RESIDUAL_KWARGS = ("alpha", "base", "smoothing")
 
 
 class Recipe(dict):
@@ -86,7 +86,7 @@ def _wrappers(wrappers, source: str) -> dict:
         name, kwargs = next(iter(wrapper.items())) if isinstance(wrapper, dict) else (wrapper, {})
         if name not in _WRAPPERS:
             raise ValueError(f"{source}: env_wrapper {name!r} is not one train.py knows {sorted(_WRAPPERS)}")
-        if name.endswith("ActionRepeat"):
+        if _WRAPPERS[name] == "action_repeat":
             if settings["previous_action"]:
                 raise ValueError(f"{source}: env_wrapper lists PreviousAction before ActionRepeat")
             settings["action_repeat"] *= int((kwargs or {}).get("repeat", 10))
@@ -128,7 +128,7 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
     for key, value in (entry.get("env_kwargs") or {}).items():
         if not residual or key not in _RESIDUAL_KWARGS:
             raise ValueError(f"{source}: env_kwargs {key!r} is not a residual setting train.py knows")
-        recipe[_RESIDUAL_KWARGS[key]] = value
+        recipe[key] = value
     hyperparameters = {key: value for key, value in entry.items() if key not in _SETTINGS}
     policy_kwargs = _literal(hyperparameters.pop("policy_kwargs", {}), f"{source}: policy_kwargs")
     for key, value in policy_kwargs.items():

@@ -22,7 +22,7 @@ import numpy as np
 from riser_gym.checks import check_integer
 from riser_gym.envs.task import COST_KEYS
 
-__all__ = ["ActionRepeat", "PreviousAction"]
+__all__ = ["ActionRepeat", "PreviousAction", "previous_action_space"]
 
 
 class ActionRepeat(gym.Wrapper):
@@ -45,17 +45,23 @@ class ActionRepeat(gym.Wrapper):
         return obs, total, terminated, truncated, {**info, **costs}
 
 
+def previous_action_space(observation_space: gym.spaces.Box, action_space: gym.spaces.Box) -> gym.spaces.Box:
+    """The observation space of ``[obs, previous action]`` (this wrapper's and the SB3 stack's)."""
+    return gym.spaces.Box(
+        np.concatenate([observation_space.low, action_space.low]).astype(np.float32),
+        np.concatenate([observation_space.high, action_space.high]).astype(np.float32),
+        dtype=np.float32,
+    )
+
+
 class PreviousAction(gym.Wrapper):
     """Observe ``[obs, previous action]``, the action clipped to the action space and zero at
     each reset."""
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
-        space, action = env.observation_space, env.action_space
-        self.observation_space = gym.spaces.Box(
-            np.concatenate([space.low, action.low]), np.concatenate([space.high, action.high]), dtype=np.float32
-        )
-        self._zero = np.zeros(action.shape, dtype=np.float32)
+        self.observation_space = previous_action_space(env.observation_space, env.action_space)
+        self._zero = np.zeros(env.action_space.shape, dtype=np.float32)
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)

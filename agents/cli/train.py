@@ -149,8 +149,9 @@ def _fail(message: str) -> None:
     raise SystemExit(2)
 
 
-def validate(args: argparse.Namespace) -> dict:
-    """Check every setting before any work starts; return the run's config dict."""
+def validate(args: argparse.Namespace, recipe=None) -> dict:
+    """Check every setting before any work starts; return the run's config dict. ``recipe``
+    (:func:`apply_recipe`'s) gives the hyperparameters that ``--hp`` does not."""
     from agents.config import RESIDUAL_ALPHA, check_hyperparameters, default_hyperparameters, parse_overrides
     from agents.factory import check_env_id
 
@@ -189,7 +190,7 @@ def validate(args: argparse.Namespace) -> dict:
         if not ok:
             _fail(message)
     hyperparameters = default_hyperparameters(args.algo, args.env)
-    hyperparameters.update(getattr(args, "recipe_hyperparameters", {}))
+    hyperparameters.update(recipe["hyperparameters"] if recipe else {})
     hyperparameters.update(overrides)
     try:
         check_hyperparameters(args.algo, hyperparameters)
@@ -224,13 +225,14 @@ def validate(args: argparse.Namespace) -> dict:
         "hyperparameters": hyperparameters,
         "env_kwargs": env_kwargs,
         "progress_bar": not args.no_progress,
-        "recipe": getattr(args, "recipe_source", None),
+        "recipe": recipe.source if recipe else None,
     }
 
 
-def apply_recipe(args: argparse.Namespace, argv: list[str] | None) -> None:
+def apply_recipe(args: argparse.Namespace, argv: list[str] | None):
     """With ``--recipe``: every setting that the command line does not give comes from the
-    recipe (:func:`agents.recipes.load_recipe`), and the action head starts at zero."""
+    recipe (:func:`agents.recipes.load_recipe`), and the action head starts at zero; returns
+    the recipe (its hyperparameters are merged by :func:`validate`)."""
     from agents.recipes import load_recipe
 
     try:
@@ -243,8 +245,7 @@ def apply_recipe(args: argparse.Namespace, argv: list[str] | None) -> None:
             setattr(args, dest, value)
     if "zero_init" not in given:
         args.zero_init = True
-    args.recipe_hyperparameters = recipe["hyperparameters"]
-    args.recipe_source = recipe.source
+    return recipe
 
 
 def versions() -> dict:
@@ -529,9 +530,7 @@ def main(argv: list[str] | None = None) -> None:
         except ValueError as error:
             _fail(str(error))
     else:
-        if args.recipe:
-            apply_recipe(args, argv)
-        config = validate(args)
+        config = validate(args, apply_recipe(args, argv) if args.recipe else None)
     try:
         built = build(config)
     except (ValueError, TypeError) as error:  # a setting that SB3 or the env refuses

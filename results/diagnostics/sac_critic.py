@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import pickle
 from pathlib import Path
 
 import numpy as np
@@ -59,9 +58,8 @@ def rollout(model, venv, gamma: float, episodes: int):
 
 
 def main() -> None:
-    from agents.checkpoints import find_checkpoints, set_env_state, verify
-    from agents.cli.train import build
-    from agents.factory import ALGORITHM_CLASSES
+    from agents.checkpoints import find_checkpoints, verify
+    from agents.cli.train import _restore, build
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run")
@@ -75,8 +73,7 @@ def main() -> None:
         if verify(checkpoint) is not None:
             continue
         venv, _ = build({**config, "out": str(run)})
-        model = ALGORITHM_CLASSES["sac"].load(checkpoint.path / "model.zip", env=venv, device="cpu")
-        set_env_state(venv, pickle.loads((checkpoint.path / "env.pkl").read_bytes()))
+        model, _ = _restore(config, run, checkpoint, venv)  # as train.py --resume restores it
         q, g, scores, crashed = rollout(model, venv, gamma, args.episodes)
         rows.append(
             {
