@@ -77,11 +77,15 @@ class TorchTask:
         scaled = torch.cat([sample, rates], dim=1) * self.inverse_scales
         return scaled.clamp(-OBSERVATION_BOUND, OBSERVATION_BOUND)
 
-    def cost(self, x: torch.Tensor, action: torch.Tensor, previous_action: torch.Tensor | None) -> torch.Tensor:
+    def cost(
+        self, x: torch.Tensor, action: torch.Tensor, previous_action: torch.Tensor | None, rate_penalty: float = 1.0
+    ) -> torch.Tensor:
+        """The task's cost of one control period; ``rate_penalty`` multiplies its rate weight
+        ``w_du`` (1: the task's own cost)."""
         mean_square = ((x**2).sum(dim=1) * self.node_weights).sum(dim=1)
         cost = self.weights[0] * mean_square + self.weights[1] * (action**2).sum(dim=1)
         if previous_action is not None:
-            cost = cost + self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
+            cost = cost + rate_penalty * self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
         return cost
 
 
@@ -128,12 +132,18 @@ def train(
     log=print,
     residual_alpha: float | None = None,
     base: str = "adaptive",
+    rate_penalty: float = 1.0,
 ) -> tuple[torch.nn.Sequential, list[dict]]:
     """Train an MLP policy by truncated BPTT; return it and the curve (cost per window). With
     ``residual_alpha``, the residual form: the action is ``clip(base_law(obs) + alpha *
     mlp(obs), -1, 1)``, ``base`` a name of :data:`baselines.residual.BASE_LAWS` (default the
     paper's adaptive law; its states advance as when it runs alone). A law of
-    :data:`TORCH_LAWS` is differentiated through; any other is a constant of the gradient."""
+    :data:`TORCH_LAWS` is differentiated through; any other is a constant of the gradient.
+    ``rate_penalty`` multiplies the task's rate weight in the training loss only (a smoothness
+    regulariser: above 1 it trades cost for less chattering); the curve and every evaluation
+    report the task's own cost."""
+    if not (np.isfinite(rate_penalty) and rate_penalty >= 0.0):
+        raise ValueError(f"rate_penalty must be finite and >= 0, got {rate_penalty}")
     from baselines.residual import base_law_class
 
     base_class = base_law_class(base)  # a bad name fails before any work
@@ -164,7 +174,8 @@ def train(
             base_action = base_action_of(law, observation, True)
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
-            total = torch.zeros((), dtype=torch.float64)
+            total = torch.zeros((), dtype=torch.float64)  # the task's cost (the curve)
+            loss = torch.zeros((), dtype=torch.float64)  # what is differentiated
             for _ in range(window):
                 action = policy(observation)
                 if law is not None:
@@ -182,12 +193,14 @@ def train(
                     state["h"],
                 )
                 total = total + task.cost(x, action, previous_action).mean()
+                if rate_penalty != 1.0:
+                    loss = loss + task.cost(x, action, previous_action, rate_penalty).mean()
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
                 if law is not None:
                     base_action = base_action_of(law, observation, False)
             optimizer.zero_grad()
-            (total / window).backward()
+            ((total if rate_penalty == 1.0 else loss) / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
             optimizer.step()
             curve.append(
@@ -268,6 +281,13 @@ def main(argv: list[str] | None = None) -> None:
         choices=sorted(BASE_LAWS),
         help="the law a residual policy corrects (default: adaptive, the paper's law)",
     )
+    parser.add_argument(
+        "--rate-penalty",
+        type=float,
+        default=1.0,
+        help="multiplies the task's rate weight w_du in the training loss only, >= 0 (default: 1, the "
+        "task's cost); above 1 the policy chatters less at some cost",
+    )
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     for name in ("iterations", "batch", "window"):
@@ -276,6 +296,8 @@ def main(argv: list[str] | None = None) -> None:
     hidden = (64, 64)
     if args.residual_alpha is not None and not 0.0 < args.residual_alpha <= 1.0:
         parser.error(f"--residual-alpha must be in (0, 1], got {args.residual_alpha}")
+    if not (np.isfinite(args.rate_penalty) and args.rate_penalty >= 0.0):
+        parser.error(f"--rate-penalty must be finite and >= 0, got {args.rate_penalty}")
     policy, curve = train(
         args.env,
         args.iterations,
@@ -286,6 +308,7 @@ def main(argv: list[str] | None = None) -> None:
         args.seed,
         residual_alpha=args.residual_alpha,
         base=args.base,
+        rate_penalty=args.rate_penalty,
     )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -293,7 +316,7 @@ def main(argv: list[str] | None = None) -> None:
     config = {
         "env": args.env,
         "hidden": list(hidden),
-        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha")},
+        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha", "rate_penalty")},
     }
     if args.residual_alpha is not None:
         config["base"] = args.base

@@ -73,7 +73,7 @@ def test_training_through_the_model_lowers_the_cost_and_evaluate_scores_it(tmp_p
     assert summary["apg"]["score"]["mean"] < summary["zero"]["score"]["mean"]
 
 
-def _short_residual_training(env_id: str, base: str):
+def _short_residual_training(env_id: str, base: str, rate_penalty: float = 1.0):
     """30 windows of 20 periods on 100-step episodes: the policy and its costs per episode batch."""
     policy, curve = apg.train(
         env_id,
@@ -86,6 +86,7 @@ def _short_residual_training(env_id: str, base: str):
         log=lambda line: None,
         residual_alpha=0.5,
         base=base,
+        rate_penalty=rate_penalty,
     )
     return policy, np.array([c["window_cost_per_step"] for c in curve]).reshape(6, 5)
 
@@ -146,3 +147,29 @@ def test_the_residual_on_pd_learns_through_the_law_and_loads_with_its_base(tmp_p
     assert type(loaded.base).__name__ == "PDController"
     with pytest.raises(ValueError, match="base must be one of"):
         apg.train("RiserVessel3D-v1", iterations=1, residual_alpha=0.5, base="nope")
+
+
+def test_the_rate_penalty_trades_cost_for_less_chattering():
+    """--rate-penalty multiplies w_du in the training loss only: the curve still reports the
+    task's cost, and a heavy penalty gives a policy whose actions change less."""
+    from agents.evaluation import run_episodes
+    from agents.factory import POLICY_NAMES, make_vec_env
+
+    vec = gym.make_vec("RiserVessel3D-v1", num_envs=2)
+    vec.reset(seed=0)
+    task = apg.TorchTask(vec)
+    x = torch_backend.state_of(vec.unwrapped.task.sim)["x"]
+    a, b = torch.full((2, 3), 0.3, dtype=torch.float64), torch.zeros((2, 3), dtype=torch.float64)
+    rate = task.cost(x, a, b) - task.cost(x, a, None)
+    np.testing.assert_allclose(task.cost(x, a, b, rate_penalty=10.0) - task.cost(x, a, None), 10 * rate)
+    kwargs = {"max_episode_steps": 100}
+    chattering = {}
+    for penalty in (1.0, 1000.0):
+        policy, costs = _short_residual_training("RiserVessel3D-v1", "adaptive", penalty)
+        venv = make_vec_env("RiserVessel3D-v1", 2, kwargs)
+        trained = apg.APGPolicy(policy, POLICY_NAMES["adaptive"].from_env(venv), alpha=0.5)
+        chattering[penalty] = run_episodes(trained, venv, 7)[0]["chattering"].mean()
+        assert np.isfinite(costs).all()
+    assert chattering[1000.0] < 0.8 * chattering[1.0]
+    with pytest.raises(ValueError, match="rate_penalty must be finite and >= 0"):
+        apg.train("RiserVessel3D-v1", iterations=1, rate_penalty=-1.0)
