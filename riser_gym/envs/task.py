@@ -103,6 +103,14 @@ class TaskConfig:
             slopes (0: off; the random task has 1e-5, about 0.0006 degrees). The rates,
             backward differences of the noisy samples, carry the noise amplified by
             ``sqrt(2) / control_dt`` (14 for 0.1 s): 1 mm gives 1.4 cm/s on the velocities.
+        rate_interval: the observed rates are backward differences of the samples over the last
+            ``rate_interval`` control periods (an integer >= 1; 1, the default: over the last
+            period, the paper's sensors). The sensors' side of a slower agent: one that decides
+            every ``k`` periods (``action_repeat = k``) sees, with ``rate_interval = k``, the
+            rates over its own decision interval, the mean of the ``k`` one-period rates, in
+            place of the last period's alone, which on the random task carries the fast
+            slope oscillations the agent cannot follow (aliased; results/README.md). Fewer
+            periods where an episode has not run that long. The score is unchanged.
         vessel_disturbance: ``"paper"`` or ``"none"``; the centre of the random draw.
         distributed_load: ``"current"`` or ``"none"``; the centre of the random draw.
         displacement_weight: ``w_x`` [1/m^2] on the mean-square displacement.
@@ -129,6 +137,7 @@ class TaskConfig:
     domain_randomization: bool = False
     displacement_noise: float = 0.0
     slope_noise: float = 0.0
+    rate_interval: int = 1
     vessel_disturbance: str = "paper"
     distributed_load: str = "current"
     displacement_weight: float = 0.01
@@ -151,6 +160,7 @@ class TaskConfig:
         object.__setattr__(self, "domain_randomization", bool(self.domain_randomization))
         for name in ("displacement_noise", "slope_noise"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
+        object.__setattr__(self, "rate_interval", check_integer("rate_interval", self.rate_interval, 1))
         for name in ("displacement_weight", "effort_weight", "rate_weight"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         object.__setattr__(self, "displacement_limit", _number("displacement_limit", self.displacement_limit))
@@ -240,6 +250,10 @@ class RiserTask:
         self._no_noise = np.zeros((num_envs, 6))
         # per-env state of the sensors and the rate cost
         self._sample = np.zeros((num_envs, 6))
+        # the last rate_interval samples of each env (a ring; rate_interval > 1 only)
+        self._samples = np.zeros((config.rate_interval, num_envs, 6))
+        self._slot = np.zeros(num_envs, dtype=np.int64)  # where the next sample goes
+        self._stored = np.zeros(num_envs, dtype=np.int64)  # samples since the episode's start
         self._previous_action = np.zeros((num_envs, 3))
         self._has_previous_action = np.zeros(num_envs, dtype=bool)
         self.elapsed_steps = np.zeros(num_envs, dtype=np.int64)
@@ -278,7 +292,25 @@ class RiserTask:
             max_abs,
             top,
         )
+        if self.config.rate_interval > 1:
+            self._interval_rates(active, observation)
         return observation, costs, max_abs, top
+
+    def _interval_rates(self, active: np.ndarray, observation: np.ndarray) -> None:
+        """Replace the ``active`` envs' rates by differences over the last ``rate_interval``
+        periods (fewer where fewer samples since the episode's start), and store the sample."""
+        m, ids = self.config.rate_interval, np.flatnonzero(active)
+        sample = self._sample[ids]  # the kernel's newest (noisy) sample
+        periods = np.minimum(self._stored[ids], m)
+        has_old = periods > 0
+        old = self._samples[(self._slot[ids] - periods) % m, ids]
+        rates = (sample - old) / (np.maximum(periods, 1) * self.config.control_dt)[:, None]
+        scaled = np.clip(np.nan_to_num(rates * self._inverse_scales[6:], nan=0.0), -OBSERVATION_BOUND, OBSERVATION_BOUND)
+        rows = ids[has_old]
+        observation[rows, 6:] = scaled[has_old]
+        self._samples[self._slot[ids], ids] = sample
+        self._slot[ids] = (self._slot[ids] + 1) % m
+        self._stored[ids] = np.minimum(self._stored[ids] + 1, m)
 
     # ------------------------------------------------------------------ episode
     def reset(self, ids, rngs: Sequence[np.random.Generator], options: dict | None = None):
@@ -317,6 +349,7 @@ class RiserTask:
         self.sim.reset(displacement=displacement, velocity=options.get("velocity"), env_ids=ids)
         active = np.zeros(self.num_envs, dtype=bool)
         active[ids] = True
+        self._stored[ids] = 0  # the reset sample is the first of the episode
         observation, costs, max_abs, top = self._observe_and_score(
             active, self._noise(ids, rngs), np.zeros((self.num_envs, 3))
         )

@@ -306,6 +306,38 @@ def test_initial_velocity_gives_exact_initial_rates():
     np.testing.assert_allclose(obs[9:] * 0.002, env.task.sim.top_slope_rate[0], rtol=1e-5)
 
 
+@pytest.mark.parametrize("interval", [1, 4, 10])
+def test_rates_over_an_interval_are_the_mean_of_the_one_period_rates(interval):
+    """rate_interval = m: the rates are (s_t - s_{t-m}) / (m dt) of the noisy samples, which is
+    the mean of the m one-period rates a default env shows (same seed, same noise), over fewer
+    periods before m have passed; the samples and the rewards are unchanged."""
+    kwargs = {"max_episode_steps": 60, "displacement_limit": 9.0}  # random episodes that end early too
+    plain = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, **kwargs)
+    averaged = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, rate_interval=interval, **kwargs)
+    obs_p, _ = plain.reset(seed=3)
+    obs_a, _ = averaged.reset(seed=3)
+    np.testing.assert_array_equal(obs_a, obs_p)  # the first observation has no rates
+    rates = [[] for _ in range(3)]  # the plain env's one-period rates since each episode's start
+    restart = np.zeros(3, dtype=bool)  # this step is the autoreset's (NEXT_STEP): a reset observation
+    ended = 0
+    for actions in _actions(9, 130, (3, 3)):
+        obs_p, reward_p, term_p, trunc_p, _ = plain.step(actions)
+        obs_a, reward_a, term_a, trunc_a, _ = averaged.step(actions)
+        np.testing.assert_array_equal(reward_a, reward_p)
+        np.testing.assert_array_equal(term_a, term_p)
+        np.testing.assert_array_equal(obs_a[:, :6], obs_p[:, :6])
+        for e in range(3):
+            if restart[e]:
+                np.testing.assert_array_equal(obs_a[e], obs_p[e])
+                rates[e] = []
+                continue
+            rates[e].append(obs_p[e, 6:].astype(float))
+            np.testing.assert_allclose(obs_a[e, 6:], np.mean(rates[e][-interval:], axis=0), rtol=2e-5, atol=2e-5)
+        restart = term_p | trunc_p
+        ended += restart.sum()
+    assert ended > 3
+
+
 def test_sensor_noise_is_seeded_and_off_in_the_nominal_task():
     nominal = RiserVesselEnv()
     clean = RiserVesselEnv(displacement_noise=0.0, slope_noise=0.0)
@@ -465,6 +497,8 @@ def test_render_draws_the_riser():
         ({"n_elements": 50.5}, "n_elements"),
         ({"displacement_noise": -1e-3}, "displacement_noise"),
         ({"slope_noise": float("nan")}, "slope_noise"),
+        ({"rate_interval": 0}, "rate_interval must be an integer >= 1"),
+        ({"rate_interval": 2.5}, "rate_interval must be an integer >= 1"),
         ({"vessel_disturbance": "storm"}, "vessel_disturbance"),
         ({"distributed_load": 3}, "distributed_load"),
         ({"displacement_weight": -1.0}, "displacement_weight"),
