@@ -75,6 +75,11 @@ class TD3Config:
     train_freq: int = 1
     gradient_steps: int = 2
     action_noise_std: float = 0.1  # Gaussian exploration noise, in action units
+    # target policy smoothing (SB3's defaults): the critic's target is evaluated at the target
+    # actor's action plus clipped noise of this std, in action units
+    target_policy_noise: float = 0.2
+    target_noise_clip: float = 0.5
+    policy_delay: int = 2  # critic updates per actor update
     net_arch: tuple[int, ...] = (64, 64)
 
 
@@ -176,6 +181,9 @@ _RANGES = {
     "gradient_steps": (lambda v: _whole(v) and (v == -1 or v >= 1), "-1 (as many as env steps) or an integer >= 1"),
     "target_entropy": (_finite, "a finite number"),
     "action_noise_std": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
+    "target_policy_noise": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
+    "target_noise_clip": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
+    "policy_delay": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
 }
 _RANGES_BY_ALGO = {"sac": {"ent_coef": (_sac_ent_coef, "'auto', 'auto_<initial value > 0>' or a number >= 0")}}
 

@@ -20,6 +20,9 @@ RiserVessel3D-v1: &scratch
   gradient_steps: 2
   noise_type: normal
   noise_std: 0.05
+  target_policy_noise: 0.2
+  target_noise_clip: 0.5
+  policy_delay: 2
   policy_kwargs: "dict(net_arch=[64, 64])"
 
 RiserVessel3DRandom-v1:
@@ -45,6 +48,9 @@ RiserVessel3DResidual-v1: &residual
   gradient_steps: 2
   noise_type: normal
   noise_std: 0.1
+  target_policy_noise: 0.2
+  target_noise_clip: 0.5
+  policy_delay: 2
   policy_kwargs: "dict(net_arch=[64, 64])"
 
 RiserVessel3DRandomResidual-v1:
