@@ -250,13 +250,21 @@ class RiserTask:
         self._no_noise = np.zeros((num_envs, 6))
         # per-env state of the sensors and the rate cost
         self._sample = np.zeros((num_envs, 6))
-        # the last rate_interval samples of each env (a ring; rate_interval > 1 only)
-        self._samples = np.zeros((config.rate_interval, num_envs, 6))
-        self._slot = np.zeros(num_envs, dtype=np.int64)  # where the next sample goes
-        self._stored = np.zeros(num_envs, dtype=np.int64)  # samples since the episode's start
+        self._new_sample_ring()
         self._previous_action = np.zeros((num_envs, 3))
         self._has_previous_action = np.zeros(num_envs, dtype=bool)
         self.elapsed_steps = np.zeros(num_envs, dtype=np.int64)
+
+    def _new_sample_ring(self) -> None:
+        """The last ``rate_interval`` samples of each env (a ring; used where it is > 1)."""
+        self._samples = np.zeros((self.config.rate_interval, self.num_envs, 6))
+        self._slot = np.zeros(self.num_envs, dtype=np.int64)  # where the next sample goes
+        self._stored = np.zeros(self.num_envs, dtype=np.int64)  # samples since the episode's start
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if "_samples" not in state:  # pickled before rate_interval existed (one-period rates)
+            self._new_sample_ring()
 
     def _noise(self, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
         """Sensor noise ``(num_envs, 6)`` [m, 1] on the sampled displacement and slope of ``envs``."""

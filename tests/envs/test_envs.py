@@ -124,6 +124,24 @@ def test_pickle_round_trip(env_id):
     assert clone.render().shape == env.render().shape
 
 
+def test_a_task_pickled_before_rate_interval_existed_still_loads_and_steps():
+    """Checkpoints of earlier versions (agents/checkpoints.py's env.pkl) hold tasks without the
+    sample ring of rate_interval; they load with one-period rates and step as a current pickle does."""
+    env = gym.make("RiserVessel3DRandom-v1")
+    env.reset(seed=4)
+    for action in _actions(1, 3):
+        env.step(action)
+    current = pickle.loads(pickle.dumps(env))
+    for name in ("_samples", "_slot", "_stored"):  # what an earlier version's task lacked
+        delattr(env.unwrapped.task, name)
+    old = pickle.loads(pickle.dumps(env))
+    assert old.unwrapped.task._samples.shape == (1, 1, 6)
+    for action in _actions(2, 5):
+        step_a, step_b = old.step(action), current.step(action)
+        np.testing.assert_array_equal(step_a[0], step_b[0])
+        assert step_a[1:4] == step_b[1:4]
+
+
 # ---------------------------------------------------------------------- batching
 def _assert_info_equal(info_a: dict, info_b: dict, keys=INFO_KEYS):
     for key in keys:
