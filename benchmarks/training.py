@@ -1,9 +1,12 @@
 """End-to-end training throughput: env steps per second, and the share spent in the env.
 
-    python benchmarks/training.py [--steps 65536] [--n-envs 8 64] [--algos ppo sac]
+    python benchmarks/training.py [--steps 65536] [--n-envs 8 64] [--algos ppo sac] [--recipe]
 
 For each algorithm and batch size, trains an SB3 model (the project's defaults,
-``agents.config``) on ``RiserVessel3D-v1`` for ``--steps`` env steps (after a short warm-up
+``agents.config``; with ``--recipe``, each algorithm's from-scratch recipe of
+``agents/hyperparams/<algo>.yml`` instead, its own n_envs, normalisation and wrappers, so that
+an agent step of ``action_repeat = k`` counts ``k`` env steps) on ``RiserVessel3D-v1`` for
+``--steps`` env steps (after a short warm-up
 that compiles the kernels), with the VecEnv wrapped in a timer, and prints the end-to-end env
 steps/s, the time in the env's ``step``/``reset`` against the rest (the policy's forward
 passes while collecting, and the gradient updates), and, side by side, the env alone under
@@ -58,18 +61,34 @@ def env_alone(n_envs: int, steps: int) -> float:
     return len(actions) * n_envs / (time.perf_counter() - start)
 
 
-def training(algo: str, n_envs: int, steps: int) -> dict:
-    venv = TimedVecEnv(make_vec_env(ENV, n_envs))
-    hp = default_hyperparameters(algo, ENV)
+def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> dict:
+    """Train for about ``steps`` env steps; with ``recipe`` (:func:`agents.recipes.load_recipe`)
+    its n_envs, env stack, hyperparameters and zero-initialised head."""
+    repeat, zero_init = 1, False
+    if recipe is None:
+        venv = TimedVecEnv(make_vec_env(ENV, n_envs))
+        hp = default_hyperparameters(algo, ENV)
+    else:
+        hp = dict(recipe["hyperparameters"])
+        repeat, zero_init = recipe.get("action_repeat", 1), recipe.get("zero_init", True)
+        stack = {
+            "normalize": recipe["normalize"],
+            "normalize_reward": recipe["normalize_reward"],
+            "history": recipe["history"],
+            "previous_action": recipe.get("previous_action", False),
+        }
+        venv = TimedVecEnv(make_vec_env(ENV, n_envs, action_repeat=repeat, gamma=hp["gamma"], **stack))
     if algo != "ppo":
         hp["learning_starts"] = min(hp.get("learning_starts", 0), 1000)
-    model = make_model(algo, venv, hp, seed=0, tensorboard_log=None)
-    model.learn(total_timesteps=max(n_envs * 256 if algo == "ppo" else 2000, 1))  # warm-up: compile, allocate
+    model = make_model(algo, venv, hp, seed=0, tensorboard_log=None, zero_init=zero_init)
+    warm_up = n_envs * hp.get("n_steps", 256) if algo == "ppo" else 2000
+    model.learn(total_timesteps=warm_up)  # compile, allocate
     venv.seconds = 0.0
+    agent_steps = max(1, steps // repeat)
     start = time.perf_counter()
-    model.learn(total_timesteps=steps, reset_num_timesteps=False)
+    model.learn(total_timesteps=agent_steps, reset_num_timesteps=False)
     wall = time.perf_counter() - start
-    return {"steps_per_s": steps / wall, "env_share": venv.seconds / wall, "wall_s": wall}
+    return {"steps_per_s": agent_steps * repeat / wall, "env_share": venv.seconds / wall, "wall_s": wall}
 
 
 def main(argv=None) -> None:
@@ -77,12 +96,22 @@ def main(argv=None) -> None:
     parser.add_argument("--steps", type=int, default=65536, help="env steps per measurement (default: 65536)")
     parser.add_argument("--n-envs", type=int, nargs="+", default=[8, 64], help="batch sizes (default: 8 64)")
     parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "sac", "td3"])
+    parser.add_argument(
+        "--recipe", action="store_true", help="train with each algorithm's from-scratch recipe (its own n_envs)"
+    )
     args = parser.parse_args(argv)
     print(f"{'algo':>5} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}")
     for algo in args.algos:
-        for n in args.n_envs:
+        recipe = None
+        if args.recipe:
+            from agents.recipes import load_recipe
+
+            recipe = load_recipe(algo, ENV, residual=False)
+        for n in [recipe["n_envs"]] if recipe else args.n_envs:
             steps = args.steps if algo == "ppo" else max(2000, args.steps // 8)  # off-policy is ~10x slower
-            result = training(algo, n, steps)
+            if recipe and algo != "ppo":
+                steps *= recipe.get("action_repeat", 1)  # as many gradient steps as without repeat
+            result = training(algo, n, steps, recipe)
             alone = env_alone(n, steps)
             print(
                 f"{algo:>5} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
