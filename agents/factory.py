@@ -19,6 +19,7 @@ __all__ = [
     "ALGORITHM_CLASSES",
     "ActionRepeatPolicy",
     "POLICY_NAMES",
+    "RatePenaltyVecEnv",
     "check_env_id",
     "load_policy",
     "make_model",
@@ -58,6 +59,7 @@ def make_vec_env(
     action_repeat: int = 1,
     monitor: bool = False,
     previous_action: bool = False,
+    rate_penalty: float = 1.0,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -73,7 +75,10 @@ def make_vec_env(
     ``action_repeat``: control periods per agent step (the SB3 adapter's), for training; an
     evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead. ``monitor`` records
     each episode's raw return (minus the score) and length under the training policy
-    (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``)."""
+    (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``).
+    ``rate_penalty`` (training only, like ``normalize_reward``): the reward the agent learns from
+    charges the rate cost this many times (:class:`RatePenaltyVecEnv`, above the monitor, which
+    keeps the score)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     check_env_id(env_id)
@@ -86,6 +91,8 @@ def make_vec_env(
     venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))
     if monitor:
         venv = VecMonitor(venv)
+    if rate_penalty != 1.0:
+        venv = RatePenaltyVecEnv(venv, rate_penalty)
     if base not in POLICY_NAMES:
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
@@ -115,6 +122,27 @@ def agent_stack(config: dict) -> dict:
         "base": config.get("base", "adaptive"),
         "previous_action": config.get("previous_action", False),
     }
+
+
+class RatePenaltyVecEnv(VecEnvWrapper):
+    """A training reward that charges the task's rate cost ``factor`` times (``factor - 1``
+    times more than the task): ``reward - (factor - 1) * info["rate_cost"]``. A smoothness
+    regulariser for agents whose learned policies chatter (the rate cost is the only part of
+    the score that sees it); the score, and every evaluation, stay the task's."""
+
+    def __init__(self, venv: VecEnv, factor: float) -> None:
+        from riser_gym.checks import check_number
+
+        super().__init__(venv)
+        self.factor = check_number("rate_penalty", factor, 0.0)
+
+    def reset(self) -> np.ndarray:
+        return self.venv.reset()
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        extra = np.array([info["rate_cost"] for info in infos], dtype=np.float64)
+        return obs, (rewards - (self.factor - 1.0) * extra).astype(rewards.dtype), dones, infos
 
 
 class PreviousActionVecEnv(VecEnvWrapper):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import signal
 import sys
 import time
@@ -82,6 +83,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=False,
         help="scale the reward by a running estimate of the return's std while training "
         "(VecNormalize); evaluation always scores the raw reward (default: off)",
+    )
+    parser.add_argument(
+        "--rate-penalty",
+        type=float,
+        default=1.0,
+        help="charge the rate cost this many times (>= 0) in the reward the agent learns from, while "
+        "training only: a smoothness regulariser; evaluation always scores the task (default: 1, the task's)",
     )
     parser.add_argument(
         "--zero-init",
@@ -178,6 +186,10 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         (0.0 <= args.alpha <= 1.0, f"--alpha must be in [0, 1], got {args.alpha}"),
         (0.0 <= args.smoothing < 1.0, f"--smoothing must be in [0, 1), got {args.smoothing}"),
         (args.history >= 1, f"--history must be >= 1, got {args.history}"),
+        (
+            math.isfinite(args.rate_penalty) and args.rate_penalty >= 0.0,
+            f"--rate-penalty must be a finite number >= 0, got {args.rate_penalty}",
+        ),
         (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
         (
             args.action_repeat == 1 or not args.residual,
@@ -210,6 +222,7 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         "previous_action": args.previous_action,
         "normalize": args.normalize,
         "normalize_reward": args.normalize_reward,
+        "rate_penalty": args.rate_penalty,
         "action_repeat": args.action_repeat,
         "zero_init": args.residual if args.zero_init is None else args.zero_init,
         "smoothing": args.smoothing,
@@ -345,6 +358,7 @@ def build(config: dict):
         config["env_kwargs"],
         normalize_reward=config.get("normalize_reward", False),
         action_repeat=config.get("action_repeat", 1),
+        rate_penalty=config.get("rate_penalty", 1.0),
         monitor=True,
         gamma=config["hyperparameters"].get("gamma", 0.99),
         **agent_stack(config),

@@ -20,6 +20,7 @@ TRAIN_KEYS = {
     "zero_init",
     "recipe",
     "previous_action",
+    "rate_penalty",
     "timesteps",
     "seed",
     "n_envs",

@@ -311,6 +311,53 @@ def test_reward_normalisation_trains_on_scaled_rewards_and_evaluates_on_raw_ones
         np.testing.assert_array_equal(rewards[2], rewards[1])
 
 
+def test_the_rate_penalty_charges_the_rate_cost_in_training_only(tmp_path):
+    """--rate-penalty k: the training reward is the task's minus (k - 1) times its rate cost
+    (VecMonitor, below the penalty, keeps the score); the run records k and its periodic
+    evaluation scores the task itself (the same number evaluate.py gives the same model)."""
+    from agents.factory import RatePenaltyVecEnv
+
+    shaped = make_vec_env(ENV, 2, SHORT, action_repeat=2, rate_penalty=10.0, monitor=True)
+    plain = make_vec_env(ENV, 2, SHORT, action_repeat=2)
+    assert isinstance(shaped, RatePenaltyVecEnv)
+    for venv in (shaped, plain):
+        venv.seed(3)
+        venv.reset()
+    rng = np.random.default_rng(1)
+    charged = 0.0
+    for _ in range(8):
+        action = rng.uniform(-0.3, 0.3, (2, 3)).astype(np.float32)
+        _, reward, _, infos = shaped.step(action)
+        _, reward_plain, _, _ = plain.step(action)
+        rate = np.array([info["rate_cost"] for info in infos])
+        np.testing.assert_allclose(reward, reward_plain - 9.0 * rate, rtol=1e-6)
+        charged += rate.sum()
+    assert charged > 0
+    with pytest.raises(ValueError, match="rate_penalty must be a finite number >= 0"):
+        RatePenaltyVecEnv(plain, -1.0)
+    out = _train(tmp_path, "ppo", "--rate-penalty", "50")
+    config = json.loads((out / "config.json").read_text())
+    assert config["rate_penalty"] == 50.0
+    last = json.loads((out / "evaluations.json").read_text())[-1]
+    evaluate.main(
+        [
+            "--policies",
+            str(out / "final_model.zip"),
+            "--episodes",
+            "2",
+            "--seed",
+            str(config["eval_seed"]),
+            "--env-kwargs",
+            json.dumps(SHORT),
+            "--no-plots",
+            "--out",
+            str(tmp_path / "eval"),
+        ]
+    )
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
+    assert summary["ppo/final_model"]["score"]["mean"] == pytest.approx(last["score"], rel=1e-9)
+
+
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     run = _train(tmp_path, "ppo")
     out = tmp_path / "eval"
