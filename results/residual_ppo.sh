@@ -13,6 +13,8 @@ env="$1"; shift
 base="${BASE:-adaptive}"
 extra=(); variant=""
 if [ -n "${ALPHA:-}" ]; then extra+=(--alpha "$ALPHA"); variant="_alpha${ALPHA}"; fi
+# another budget than the default 1M: the run directory's name says so
+if [ "${STEPS:-1000000}" != 1000000 ]; then variant="${variant}_steps${STEPS}"; fi
 for seed in "$@"; do
   out="runs/residual_ppo/${env}_ppo_residual_${base}${variant}_s${seed}"
   if [ -f "$out/config.json" ]; then
