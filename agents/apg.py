@@ -54,8 +54,10 @@ class TorchTask:
     def __init__(self, vec) -> None:
         task = vec.unwrapped.task
         config = task.config
-        if config.rate_interval != 1:
-            raise ValueError(f"the torch task observes one-period rates: rate_interval must be 1, got {config.rate_interval}")
+        if config.observation_window != 1:
+            raise ValueError(
+                f"the torch task observes the last period: observation_window must be 1, got {config.observation_window}"
+            )
         self.sim = task.sim
         self.inverse_scales = torch.as_tensor(task._inverse_scales)
         self.node_weights = torch.as_tensor(task._node_weights)

@@ -55,10 +55,11 @@ class RiserVesselEnv(gym.Env):
     Each entry is the physical value divided by its scale (:class:`riser_gym.ObservationScales`);
     :func:`riser_gym.observation_to_measurements` inverts the map. The rates are backward
     differences of the sampled displacement and slope (noisy with ``displacement_noise``,
-    ``slope_noise``) over one control period (over the last ``rate_interval`` periods with that
-    kwarg, for agents that decide less often); in the first observation of an episode they
+    ``slope_noise``) over one control period; in the first observation of an episode they
     are zero (the riser starts at rest), or the exact values if
-    ``reset(options={"velocity": ...})`` gives an initial velocity.
+    ``reset(options={"velocity": ...})`` gives an initial velocity. With
+    ``observation_window=k`` every signal is its mean over the last ``k`` periods (for agents
+    that decide every ``k`` periods; ``TaskConfig``).
     Values are clipped to the bounds. The full field is never observed; it is available as
     :attr:`displacement_field` for analysis and rendering.
 
@@ -96,7 +97,7 @@ class RiserVesselEnv(gym.Env):
 
     ## Arguments
     ``gym.make("RiserVessel3D-v1", control_dt=0.1, n_elements=100, domain_randomization=False,
-    displacement_noise=0.0, slope_noise=0.0, rate_interval=1, vessel_disturbance="paper", distributed_load="current",
+    displacement_noise=0.0, slope_noise=0.0, observation_window=1, vessel_disturbance="paper", distributed_load="current",
     displacement_weight=0.01, effort_weight=0.1, rate_weight=100.0, displacement_limit=50.0,
     force_limits=(1e7, 1e7, 2e6), horizon_steps=None, render_mode=None)``; see :class:`TaskConfig`.
     ``RiserVessel3DRandom-v1`` is the same with ``domain_randomization=True`` and

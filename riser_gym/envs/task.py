@@ -103,14 +103,14 @@ class TaskConfig:
             slopes (0: off; the random task has 1e-5, about 0.0006 degrees). The rates,
             backward differences of the noisy samples, carry the noise amplified by
             ``sqrt(2) / control_dt`` (14 for 0.1 s): 1 mm gives 1.4 cm/s on the velocities.
-        rate_interval: the observed rates are backward differences of the samples over the last
-            ``rate_interval`` control periods (an integer >= 1; 1, the default: over the last
-            period, the paper's sensors). The sensors' side of a slower agent: one that decides
-            every ``k`` periods (``action_repeat = k``) sees, with ``rate_interval = k``, the
-            rates over its own decision interval, the mean of the ``k`` one-period rates, in
-            place of the last period's alone, which on the random task carries the fast
-            slope oscillations the agent cannot follow (aliased; results/README.md). Fewer
-            periods where an episode has not run that long. The score is unchanged.
+        observation_window: the observation is the mean of the last ``observation_window``
+            control periods' signals (an integer >= 1; 1, the default: the last period's, the
+            paper's sensors): the mean of the samples, and the mean of the one-period rates,
+            which is the backward difference over the window. The sensors' side of an agent that
+            decides every ``k`` periods (``action_repeat = k``): a boxcar filter before its
+            sampling, without which the transverse top slopes' 0.8-1.2 Hz oscillations on the
+            random task reach a 1 s agent aliased to slow phantom signals (results/README.md).
+            Fewer periods where an episode has not run that long. The score is unchanged.
         vessel_disturbance: ``"paper"`` or ``"none"``; the centre of the random draw.
         distributed_load: ``"current"`` or ``"none"``; the centre of the random draw.
         displacement_weight: ``w_x`` [1/m^2] on the mean-square displacement.
@@ -137,7 +137,7 @@ class TaskConfig:
     domain_randomization: bool = False
     displacement_noise: float = 0.0
     slope_noise: float = 0.0
-    rate_interval: int = 1
+    observation_window: int = 1
     vessel_disturbance: str = "paper"
     distributed_load: str = "current"
     displacement_weight: float = 0.01
@@ -160,7 +160,9 @@ class TaskConfig:
         object.__setattr__(self, "domain_randomization", bool(self.domain_randomization))
         for name in ("displacement_noise", "slope_noise"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
-        object.__setattr__(self, "rate_interval", check_integer("rate_interval", self.rate_interval, 1))
+        object.__setattr__(
+            self, "observation_window", check_integer("observation_window", self.observation_window, 1)
+        )
         for name in ("displacement_weight", "effort_weight", "rate_weight"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         object.__setattr__(self, "displacement_limit", _number("displacement_limit", self.displacement_limit))
@@ -256,14 +258,15 @@ class RiserTask:
         self.elapsed_steps = np.zeros(num_envs, dtype=np.int64)
 
     def _new_sample_ring(self) -> None:
-        """The last ``rate_interval`` samples of each env (a ring; used where it is > 1)."""
-        self._samples = np.zeros((self.config.rate_interval, self.num_envs, 6))
+        """The last ``observation_window + 1`` samples of each env (a ring; used where the window
+        is > 1)."""
+        self._samples = np.zeros((self.config.observation_window + 1, self.num_envs, 6))
         self._slot = np.zeros(self.num_envs, dtype=np.int64)  # where the next sample goes
         self._stored = np.zeros(self.num_envs, dtype=np.int64)  # samples since the episode's start
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        if "_samples" not in state:  # pickled before rate_interval existed (one-period rates)
+        if "_samples" not in state:  # pickled before observation_window existed (no window)
             self._new_sample_ring()
 
     def _noise(self, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
@@ -300,25 +303,33 @@ class RiserTask:
             max_abs,
             top,
         )
-        if self.config.rate_interval > 1:
-            self._interval_rates(active, observation)
+        if self.config.observation_window > 1:
+            self._window_mean(active, observation)
         return observation, costs, max_abs, top
 
-    def _interval_rates(self, active: np.ndarray, observation: np.ndarray) -> None:
-        """Replace the ``active`` envs' rates by differences over the last ``rate_interval``
-        periods (fewer where fewer samples since the episode's start), and store the sample."""
-        m, ids = self.config.rate_interval, np.flatnonzero(active)
+    def _window_mean(self, active: np.ndarray, observation: np.ndarray) -> None:
+        """Store the ``active`` envs' newest sample and replace their observation by the window's
+        mean (module docstring of :class:`TaskConfig`, ``observation_window``); the first
+        observation of an episode keeps its rates (set by :meth:`reset`)."""
+        m, ids = self.config.observation_window, np.flatnonzero(active)
+        size = m + 1
         sample = self._sample[ids]  # the kernel's newest (noisy) sample
-        periods = np.minimum(self._stored[ids], m)
-        has_old = periods > 0
-        old = self._samples[(self._slot[ids] - periods) % m, ids]
-        rates = (sample - old) / (np.maximum(periods, 1) * self.config.control_dt)[:, None]
-        scaled = np.clip(np.nan_to_num(rates * self._inverse_scales[6:], nan=0.0), -OBSERVATION_BOUND, OBSERVATION_BOUND)
-        rows = ids[has_old]
-        observation[rows, 6:] = scaled[has_old]
         self._samples[self._slot[ids], ids] = sample
-        self._slot[ids] = (self._slot[ids] + 1) % m
-        self._stored[ids] = np.minimum(self._stored[ids] + 1, m)
+        self._slot[ids] = (self._slot[ids] + 1) % size
+        self._stored[ids] = np.minimum(self._stored[ids] + 1, size)
+        newest = self._slot[ids] - 1
+        count = np.minimum(self._stored[ids], m)  # samples in the mean
+        total = np.zeros_like(sample)
+        for back in range(m):
+            total += np.where((back < count)[:, None], self._samples[(newest - back) % size, ids], 0.0)
+        periods = self._stored[ids] - 1  # one-period rates in the window (at most m)
+        oldest = self._samples[(newest - periods) % size, ids]
+        rates = (sample - oldest) / (np.maximum(periods, 1) * self.config.control_dt)[:, None]
+        bound = OBSERVATION_BOUND
+        observation[ids, :6] = np.clip(np.nan_to_num(total / count[:, None] * self._inverse_scales[:6]), -bound, bound)
+        moved = ids[periods > 0]
+        scaled = np.clip(np.nan_to_num(rates * self._inverse_scales[6:]), -bound, bound)
+        observation[moved, 6:] = scaled[periods > 0]
 
     # ------------------------------------------------------------------ episode
     def reset(self, ids, rngs: Sequence[np.random.Generator], options: dict | None = None):

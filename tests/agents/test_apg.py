@@ -173,5 +173,5 @@ def test_the_rate_penalty_trades_cost_for_less_chattering():
     assert chattering[1000.0] < 0.8 * chattering[1.0]
     with pytest.raises(ValueError, match="rate_penalty must be finite and >= 0"):
         apg.train("RiserVessel3D-v1", iterations=1, rate_penalty=-1.0)
-    with pytest.raises(ValueError, match="rate_interval must be 1"):
-        apg.TorchTask(gym.make_vec("RiserVessel3D-v1", num_envs=1, rate_interval=10))
+    with pytest.raises(ValueError, match="observation_window must be 1"):
+        apg.TorchTask(gym.make_vec("RiserVessel3D-v1", num_envs=1, observation_window=10))

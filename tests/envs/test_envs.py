@@ -124,9 +124,9 @@ def test_pickle_round_trip(env_id):
     assert clone.render().shape == env.render().shape
 
 
-def test_a_task_pickled_before_rate_interval_existed_still_loads_and_steps():
+def test_a_task_pickled_before_observation_window_existed_still_loads_and_steps():
     """Checkpoints of earlier versions (agents/checkpoints.py's env.pkl) hold tasks without the
-    sample ring of rate_interval; they load with one-period rates and step as a current pickle does."""
+    sample ring of observation_window; they load without a window and step as a current pickle does."""
     env = gym.make("RiserVessel3DRandom-v1")
     env.reset(seed=4)
     for action in _actions(1, 3):
@@ -135,7 +135,7 @@ def test_a_task_pickled_before_rate_interval_existed_still_loads_and_steps():
     for name in ("_samples", "_slot", "_stored"):  # what an earlier version's task lacked
         delattr(env.unwrapped.task, name)
     old = pickle.loads(pickle.dumps(env))
-    assert old.unwrapped.task._samples.shape == (1, 1, 6)
+    assert old.unwrapped.task._samples.shape == (2, 1, 6)  # window 1 + 1
     for action in _actions(2, 5):
         step_a, step_b = old.step(action), current.step(action)
         np.testing.assert_array_equal(step_a[0], step_b[0])
@@ -324,18 +324,20 @@ def test_initial_velocity_gives_exact_initial_rates():
     np.testing.assert_allclose(obs[9:] * 0.002, env.task.sim.top_slope_rate[0], rtol=1e-5)
 
 
-@pytest.mark.parametrize("interval", [1, 4, 10])
-def test_rates_over_an_interval_are_the_mean_of_the_one_period_rates(interval):
-    """rate_interval = m: the rates are (s_t - s_{t-m}) / (m dt) of the noisy samples, which is
-    the mean of the m one-period rates a default env shows (same seed, same noise), over fewer
-    periods before m have passed; the samples and the rewards are unchanged."""
+@pytest.mark.parametrize("window", [1, 4, 10])
+def test_the_observation_window_is_the_mean_of_the_last_periods_signals(window):
+    """observation_window = m: each signal is the mean over the last m periods of what a default
+    env shows (same seed, same noise): of the samples (the episode's first included), and of the
+    one-period rates, which is (s_t - s_{t-m}) / (m dt); fewer before m periods have passed. The
+    rewards and terminations are unchanged."""
     kwargs = {"max_episode_steps": 60, "displacement_limit": 9.0}  # random episodes that end early too
     plain = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, **kwargs)
-    averaged = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, rate_interval=interval, **kwargs)
+    averaged = gym.make_vec("RiserVessel3DRandom-v1", num_envs=3, observation_window=window, **kwargs)
     obs_p, _ = plain.reset(seed=3)
     obs_a, _ = averaged.reset(seed=3)
-    np.testing.assert_array_equal(obs_a, obs_p)  # the first observation has no rates
-    rates = [[] for _ in range(3)]  # the plain env's one-period rates since each episode's start
+    np.testing.assert_array_equal(obs_a, obs_p)  # the first observation: one sample, no rates
+    samples = [[o[:6].astype(float)] for o in obs_p]  # the plain env's signals since each episode's start
+    rates = [[] for _ in range(3)]
     restart = np.zeros(3, dtype=bool)  # this step is the autoreset's (NEXT_STEP): a reset observation
     ended = 0
     for actions in _actions(9, 130, (3, 3)):
@@ -343,14 +345,15 @@ def test_rates_over_an_interval_are_the_mean_of_the_one_period_rates(interval):
         obs_a, reward_a, term_a, trunc_a, _ = averaged.step(actions)
         np.testing.assert_array_equal(reward_a, reward_p)
         np.testing.assert_array_equal(term_a, term_p)
-        np.testing.assert_array_equal(obs_a[:, :6], obs_p[:, :6])
         for e in range(3):
             if restart[e]:
                 np.testing.assert_array_equal(obs_a[e], obs_p[e])
-                rates[e] = []
+                samples[e], rates[e] = [obs_p[e, :6].astype(float)], []
                 continue
+            samples[e].append(obs_p[e, :6].astype(float))
             rates[e].append(obs_p[e, 6:].astype(float))
-            np.testing.assert_allclose(obs_a[e, 6:], np.mean(rates[e][-interval:], axis=0), rtol=2e-5, atol=2e-5)
+            expected = np.concatenate([np.mean(samples[e][-window:], axis=0), np.mean(rates[e][-window:], axis=0)])
+            np.testing.assert_allclose(obs_a[e], expected, rtol=2e-5, atol=2e-5)
         restart = term_p | trunc_p
         ended += restart.sum()
     assert ended > 3
@@ -515,8 +518,8 @@ def test_render_draws_the_riser():
         ({"n_elements": 50.5}, "n_elements"),
         ({"displacement_noise": -1e-3}, "displacement_noise"),
         ({"slope_noise": float("nan")}, "slope_noise"),
-        ({"rate_interval": 0}, "rate_interval must be an integer >= 1"),
-        ({"rate_interval": 2.5}, "rate_interval must be an integer >= 1"),
+        ({"observation_window": 0}, "observation_window must be an integer >= 1"),
+        ({"observation_window": 2.5}, "observation_window must be an integer >= 1"),
         ({"vessel_disturbance": "storm"}, "vessel_disturbance"),
         ({"distributed_load": 3}, "distributed_load"),
         ({"displacement_weight": -1.0}, "displacement_weight"),
