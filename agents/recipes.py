@@ -14,6 +14,7 @@ entry                                                train.py
 ``env_wrapper: riser_gym.wrappers.PreviousAction``   ``--previous-action``
 ``frame_stack``                                      ``--history``
 ``env_kwargs: {alpha, base, smoothing}`` (residual)  ``--alpha``, ``--base``, ``--smoothing``
+``env_kwargs`` of the task (``TaskConfig``'s)       ``--env-kwargs`` (given ones win, key by key)
 ``policy_kwargs: "dict(...)"``                       ``--hp log_std_init=... squash_output=... net_arch=...``
 ``noise_type: normal``, ``noise_std`` (TD3)          ``--hp action_noise_std=...``
 anything else                                        ``--hp key=value``
@@ -125,10 +126,16 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
         recipe["normalize"] = recipe["normalize_reward"] = bool(normalize)
     recipe.update(_wrappers(entry.get("env_wrapper"), source))
     recipe["history"] = int(entry.get("frame_stack", 1))
+    from riser_gym.envs.task import TaskConfig
+
     for key, value in (entry.get("env_kwargs") or {}).items():
-        if not residual or key not in _RESIDUAL_KWARGS:
-            raise ValueError(f"{source}: env_kwargs {key!r} is not a residual setting train.py knows")
-        recipe[key] = value
+        if residual and key in _RESIDUAL_KWARGS:
+            recipe[key] = value
+        elif key in TaskConfig.__dataclass_fields__:
+            recipe.setdefault("task_kwargs", {})[key] = value
+        else:
+            what = "a residual setting or a task keyword" if residual else "a task keyword (TaskConfig)"
+            raise ValueError(f"{source}: env_kwargs {key!r} is not {what} train.py knows")
     hyperparameters = {key: value for key, value in entry.items() if key not in _SETTINGS}
     policy_kwargs = _literal(hyperparameters.pop("policy_kwargs", {}), f"{source}: policy_kwargs")
     for key, value in policy_kwargs.items():

@@ -254,8 +254,15 @@ def apply_recipe(args: argparse.Namespace, argv: list[str] | None):
         _fail(f"--recipe: {error}")
     given = explicit_flags(argv)
     for dest, value in recipe.items():
-        if dest != "hyperparameters" and dest not in given:
+        if dest not in ("hyperparameters", "task_kwargs") and dest not in given:
             setattr(args, dest, value)
+    if recipe.get("task_kwargs"):  # the task's kwargs of the entry, those of --env-kwargs winning
+        try:
+            given_kwargs = json.loads(args.env_kwargs)
+        except ValueError as error:
+            _fail(f"--env-kwargs: {error}")
+        if isinstance(given_kwargs, dict):  # validate() refuses anything else
+            args.env_kwargs = json.dumps({**recipe["task_kwargs"], **given_kwargs})
     if "zero_init" not in given:
         args.zero_init = True
     return recipe

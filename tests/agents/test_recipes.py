@@ -70,6 +70,7 @@ def test_the_committed_models_were_trained_with_the_shipped_recipe(pattern):
         recipe = dict(load_recipe(config["algo"], config["env"], config["residual"]))
         assert config["zero_init"], run.name
         assert _settings(config) == {key: recipe[key] for key in _settings(config)}, run.name
+        assert config["env_kwargs"] == recipe.get("task_kwargs", {}), run.name
 
 
 def test_train_recipe_fills_what_the_command_does_not_give(tmp_path):
@@ -91,6 +92,27 @@ def test_train_recipe_fills_what_the_command_does_not_give(tmp_path):
         k: v for k, v in recipe["hyperparameters"].items() if k != "gamma"
     }
     train.main(["--resume", str(out), "--recipe", "--no-progress"])  # agrees with the run: nothing to do
+
+
+def test_a_recipes_task_kwargs_reach_the_env_and_given_ones_win(tmp_path, monkeypatch):
+    """env_kwargs of the task in an entry (rl-zoo3 passes them to gym.make) become the run's
+    env kwargs; --env-kwargs wins key by key."""
+    from agents import recipes
+
+    monkeypatch.setattr(recipes, "RECIPE_DIR", tmp_path)
+    entry = yaml.safe_load((RECIPE_DIR / "sac.yml").read_text())["RiserVessel3D-v1"]
+    entry["env_kwargs"] = {"observation_window": 10, "max_episode_steps": 50}
+    (tmp_path / "sac.yml").write_text(yaml.safe_dump({"RiserVessel3D-v1": entry}))
+    assert recipes.load_recipe("sac", "RiserVessel3D-v1", False)["task_kwargs"] == entry["env_kwargs"]
+    out = tmp_path / "run"
+    train.main(
+        [
+            *("--algo", "sac", "--no-residual", "--recipe", "--env-kwargs", '{"max_episode_steps": 20}'),
+            *("--n-envs", "2", "--timesteps", "64", "--eval-freq", "64", "--eval-episodes", "1"),
+            *("--out", str(out), "--no-progress"),
+        ]
+    )
+    assert _config(out / "config.json")["env_kwargs"] == {"observation_window": 10, "max_episode_steps": 20}
 
 
 def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
@@ -115,7 +137,8 @@ def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
         ({"gamma": 1.5}, "gamma must be in \\(0, 1\\]"),
         ({"learning_rat": 1e-3}, "--hp expects key=value with key one of"),
         ({"policy_kwargs": "dict(ortho_init=False)"}, "policy_kwargs 'ortho_init'"),
-        ({"env_kwargs": {"alpha": 0.3}}, "env_kwargs 'alpha' is not a residual setting"),
+        ({"env_kwargs": {"alpha": 0.3}}, "env_kwargs 'alpha' is not a task keyword"),
+        ({"env_kwargs": {"observation_windw": 10}}, "env_kwargs 'observation_windw' is not a task keyword"),
     ],
 )
 def test_a_bad_recipe_entry_is_named_with_its_file_and_entry(tmp_path, entry, message):
