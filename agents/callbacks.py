@@ -121,7 +121,8 @@ class RunCallback(BaseCallback):
             eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
             eval_norm.training = False
         repeat = self.config.get("action_repeat", 1)
-        policy = ActionRepeatPolicy(self.model, repeat) if repeat > 1 else self.model
+        ramp = self.config.get("action_ramp", False)
+        policy = ActionRepeatPolicy(self.model, repeat, ramp) if repeat > 1 else self.model
         metrics, _ = run_episodes(policy, venv, self.config["eval_seed"])
         score = float(np.mean(metrics["score"]))
         relative = score / self.baseline_score

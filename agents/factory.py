@@ -60,6 +60,7 @@ def make_vec_env(
     monitor: bool = False,
     previous_action: bool = False,
     rate_penalty: float = 1.0,
+    action_ramp: bool = False,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -73,7 +74,8 @@ def make_vec_env(
     reward by a running estimate of the std of the ``gamma``-discounted return (``VecNormalize``),
     for training only: every evaluation env is built without it and scores the raw reward.
     ``action_repeat``: control periods per agent step (the SB3 adapter's), for training; an
-    evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead. ``monitor`` records
+    evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead; ``action_ramp`` ramps
+    each action in from the previous one over its periods instead of holding it (the adapter's). ``monitor`` records
     each episode's raw return (minus the score) and length under the training policy
     (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``).
     ``rate_penalty`` (training only, like ``normalize_reward``): the reward the agent learns from
@@ -88,7 +90,9 @@ def make_vec_env(
             f"action_repeat must be 1 for a residual agent (its base law acts every period), got {action_repeat}"
         )
     check_integer("history", history, 1)
-    venv: VecEnv = make_sb3_vec_env(env_id, num_envs=n_envs, action_repeat=action_repeat, **(env_kwargs or {}))
+    venv: VecEnv = make_sb3_vec_env(
+        env_id, num_envs=n_envs, action_repeat=action_repeat, action_ramp=action_ramp, **(env_kwargs or {})
+    )
     if monitor:
         venv = VecMonitor(venv)
     if rate_penalty != 1.0:
@@ -181,13 +185,15 @@ class PreviousActionVecEnv(VecEnvWrapper):
 
 class ActionRepeatPolicy:
     """A policy trained with ``action_repeat = k``, run on the plain 0.1 s task: it decides at
-    an episode's start and every ``k`` steps after, and holds its action in between, exactly as
+    an episode's start and every ``k`` steps after, and holds its action in between (or, with
+    ``ramp``, ramps it in from its previous decision's, zero at an episode's start), exactly as
     the training adapter did (SB3's ``predict`` protocol, per env of a batch)."""
 
-    def __init__(self, model, repeat: int) -> None:
+    def __init__(self, model, repeat: int, ramp: bool = False) -> None:
         check_integer("action_repeat", repeat, 1)
-        self.model, self.repeat = model, repeat
+        self.model, self.repeat, self.ramp = model, repeat, bool(ramp)
         self._actions: np.ndarray | None = None
+        self._start: np.ndarray | None = None
         self._age = np.zeros(0, dtype=np.int64)
 
     def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
@@ -196,16 +202,24 @@ class ActionRepeatPolicy:
         if self._actions is None or len(self._actions) != n:
             self._actions, self._age = None, np.zeros(n, dtype=np.int64)
         due = self._age % self.repeat == 0
+        starts = np.zeros(n, dtype=bool)
         if episode_start is not None:
-            due |= np.asarray(episode_start, dtype=bool).reshape(-1)
+            starts = np.asarray(episode_start, dtype=bool).reshape(-1)
+            due |= starts
         if self._actions is None or due.any():
             actions, state = self.model.predict(observation, state, episode_start, deterministic)
+            actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
             if self._actions is None:
-                self._actions = np.array(actions, copy=True)
+                self._actions, self._start = actions.copy(), np.zeros_like(actions)
+                starts = np.ones(n, dtype=bool)
+            self._start[due] = np.where(starts[due, None], 0.0, self._actions[due])
             self._actions[due] = actions[due]
             self._age[due] = 0
         self._age += 1
-        return self._actions.copy(), state
+        if not self.ramp:
+            return self._actions.astype(np.float32), state
+        fraction = (self._age / self.repeat)[:, None]
+        return (self._start + (self._actions - self._start) * fraction).astype(np.float32), state
 
 
 def zero_init_action_head(model) -> None:
@@ -330,4 +344,5 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     venv = make_vec_env(env_id, n_envs, merged_kwargs, normalize_stats=stats, **agent_stack(config))
     model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
     repeat = int(config.get("action_repeat", 1))
-    return (ActionRepeatPolicy(model, repeat) if repeat > 1 else model), venv
+    ramp = bool(config.get("action_ramp", False))
+    return (ActionRepeatPolicy(model, repeat, ramp) if repeat > 1 else model), venv

@@ -10,7 +10,7 @@ entry                                                train.py
 ===================================================  ==========================================
 ``n_envs``, ``n_timesteps``                          ``--n-envs``, ``--timesteps``
 ``normalize: "{'norm_obs': a, 'norm_reward': b}"``   ``--normalize``, ``--normalize-reward``
-``env_wrapper: riser_gym.wrappers.ActionRepeat``     ``--action-repeat`` (its ``repeat``)
+``env_wrapper: riser_gym.wrappers.ActionRepeat``     ``--action-repeat`` (its ``repeat``), ``--action-ramp`` (``ramp``)
 ``env_wrapper: riser_gym.wrappers.PreviousAction``   ``--previous-action``
 ``frame_stack``                                      ``--history``
 ``env_kwargs: {alpha, base, smoothing}`` (residual)  ``--alpha``, ``--base``, ``--smoothing``
@@ -78,10 +78,10 @@ _WRAPPERS = {"riser_gym.wrappers.ActionRepeat": "action_repeat", "riser_gym.wrap
 
 
 def _wrappers(wrappers, source: str) -> dict:
-    """``{action_repeat, previous_action}`` of an ``env_wrapper`` entry (rl-zoo3 applies the list
+    """``{action_repeat, action_ramp, previous_action}`` of an ``env_wrapper`` entry (rl-zoo3 applies the list
     in order, the first innermost: PreviousAction must come after ActionRepeat, as train.py
     stacks them)."""
-    settings = {"action_repeat": 1, "previous_action": False}
+    settings = {"action_repeat": 1, "action_ramp": False, "previous_action": False}
     wrappers = [] if wrappers is None else wrappers if isinstance(wrappers, list) else [wrappers]
     for wrapper in wrappers:
         name, kwargs = next(iter(wrapper.items())) if isinstance(wrapper, dict) else (wrapper, {})
@@ -90,7 +90,13 @@ def _wrappers(wrappers, source: str) -> dict:
         if _WRAPPERS[name] == "action_repeat":
             if settings["previous_action"]:
                 raise ValueError(f"{source}: env_wrapper lists PreviousAction before ActionRepeat")
-            settings["action_repeat"] *= int((kwargs or {}).get("repeat", 10))
+            if settings["action_repeat"] > 1:
+                raise ValueError(f"{source}: env_wrapper lists ActionRepeat twice")
+            unknown = set(kwargs or {}) - {"repeat", "ramp"}
+            if unknown:
+                raise ValueError(f"{source}: ActionRepeat takes repeat and ramp, not {sorted(unknown)}")
+            settings["action_repeat"] = int((kwargs or {}).get("repeat", 10))
+            settings["action_ramp"] = bool((kwargs or {}).get("ramp", False))
         else:
             settings["previous_action"] = True
     return settings

@@ -8,6 +8,9 @@ periods, returns the observation after the last of them and the sum of their rew
 early where the episode ends. The cost parts of ``info`` are summed over the periods, the other
 entries are the last period's. An episode's total reward (the benchmark's score) is the same sum
 of 0.1 s rewards as without the wrapper, so a policy trained with it is scored on the plain task.
+With ``ramp=True`` the action is ramped in from the previous step's over the ``repeat`` periods
+(period ``i`` applies ``start + (action - start) i / repeat``; ``start`` zero at a reset): the
+adapter's ``action_ramp``.
 
 :class:`PreviousAction` appends the agent's previous action to the observation: the rate cost
 ``w_du |a_k - a_{k-1}|^2`` depends on it, and the sensors do not show it. The form of
@@ -26,22 +29,36 @@ __all__ = ["ActionRepeat", "PreviousAction", "previous_action_space"]
 
 
 class ActionRepeat(gym.Wrapper):
-    """Hold each action for ``repeat`` (>= 1) control periods of the wrapped env."""
+    """Hold (or, with ``ramp``, ramp in) each action for ``repeat`` (>= 1) control periods of the
+    wrapped env."""
 
-    def __init__(self, env: gym.Env, repeat: int = 10) -> None:
+    def __init__(self, env: gym.Env, repeat: int = 10, ramp: bool = False) -> None:
         super().__init__(env)
         check_integer("repeat", repeat, 1)
-        self.repeat = int(repeat)
+        if not isinstance(ramp, (bool, np.bool_)):
+            raise ValueError(f"ramp must be True or False, got {ramp!r}")
+        if ramp and repeat == 1:
+            raise ValueError("ramp needs repeat > 1 (a ramp over one period is a held action)")
+        self.repeat, self.ramp = int(repeat), bool(ramp)
+        self._start = np.zeros(env.action_space.shape)
+
+    def reset(self, **kwargs):
+        self._start = np.zeros(self.action_space.shape)
+        return self.env.reset(**kwargs)
 
     def step(self, action):
         total, costs = 0.0, dict.fromkeys(COST_KEYS, 0.0)
-        for _ in range(self.repeat):
+        target = np.clip(np.asarray(action, dtype=float), self.action_space.low, self.action_space.high)
+        for period in range(1, self.repeat + 1):
+            if self.ramp:
+                action = self._start + (target - self._start) * (period / self.repeat)  # float64, as the adapter
             obs, reward, terminated, truncated, info = self.env.step(action)
             total += float(reward)
             for key in COST_KEYS:
                 costs[key] += float(info[key])
             if terminated or truncated:
                 break
+        self._start = target
         return obs, total, terminated, truncated, {**info, **costs}
 
 

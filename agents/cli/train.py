@@ -106,6 +106,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="control periods (0.1 s each) an action is held for by the agent while training; "
         "the score stays the 0.1 s task's (default: 1)",
     )
+    parser.add_argument(
+        "--action-ramp",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="with --action-repeat k: ramp each action in from the previous one over its k periods "
+        "(a first-order hold) instead of holding it; evaluation acts alike (default: off)",
+    )
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument(
         "--previous-action",
@@ -191,6 +198,7 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
             f"--rate-penalty must be a finite number >= 0, got {args.rate_penalty}",
         ),
         (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
+        (not args.action_ramp or args.action_repeat > 1, "--action-ramp needs --action-repeat > 1"),
         (
             args.action_repeat == 1 or not args.residual,
             "--action-repeat needs --no-residual (a residual's base law acts every period)",
@@ -224,6 +232,7 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         "normalize_reward": args.normalize_reward,
         "rate_penalty": args.rate_penalty,
         "action_repeat": args.action_repeat,
+        "action_ramp": args.action_ramp,
         "zero_init": args.residual if args.zero_init is None else args.zero_init,
         "smoothing": args.smoothing,
         "base": args.base,
@@ -365,6 +374,7 @@ def build(config: dict):
         config["env_kwargs"],
         normalize_reward=config.get("normalize_reward", False),
         action_repeat=config.get("action_repeat", 1),
+        action_ramp=config.get("action_ramp", False),
         rate_penalty=config.get("rate_penalty", 1.0),
         monitor=True,
         gamma=config["hyperparameters"].get("gamma", 0.99),

@@ -17,6 +17,7 @@ TRAIN_KEYS = {
     "normalize",
     "normalize_reward",
     "action_repeat",
+    "action_ramp",
     "zero_init",
     "recipe",
     "previous_action",

@@ -13,7 +13,11 @@ are unchanged), returns the observation after the last of them and the sum of th
 an env that ends within the ``k`` periods stops there (the rest of the batch steps on) and is
 reset as usual. The cost parts in ``info`` are the sums over the periods, the other entries
 those of the last period. An episode's total reward, the benchmark's score, is the same sum of
-0.1 s rewards as without repeat.
+0.1 s rewards as without repeat. With ``action_ramp=True`` the action is not held but ramped:
+period ``i`` of ``k`` applies ``start + (action - start) i / k``, ``start`` the previous agent
+step's action (zero at an episode's start), a first-order hold that reaches the agent's action
+at the end of its interval; the rate cost of a change is then spread over ``k`` periods
+(``k`` times less than a held step's).
 
 Importing this module imports stable-baselines3 (and torch); ``import riser_gym`` does not.
 """
@@ -42,6 +46,8 @@ class RiserVesselSB3VecEnv(VecEnv):
         max_episode_steps: time limit in steps (the registered 1000 by default).
         render_mode: ``None`` or ``"rgb_array"``.
         action_repeat: control periods per agent step (module docstring), >= 1.
+        action_ramp: ramp each action in from the previous one over its periods instead of
+            holding it (module docstring; needs ``action_repeat`` > 1).
         **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
     """
 
@@ -51,11 +57,18 @@ class RiserVesselSB3VecEnv(VecEnv):
         max_episode_steps: int | None = 1000,
         render_mode: str | None = None,
         action_repeat: int = 1,
+        action_ramp: bool = False,
         **task_kwargs: Any,
     ) -> None:
         check_integer("num_envs", num_envs, 1)
         check_integer("action_repeat", action_repeat, 1)
+        if not isinstance(action_ramp, (bool, np.bool_)):
+            raise ValueError(f"action_ramp must be True or False, got {action_ramp!r}")
+        if action_ramp and action_repeat == 1:
+            raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
         self.action_repeat = int(action_repeat)
+        self.action_ramp = bool(action_ramp)
+        self._ramp_start = np.zeros((int(num_envs), 3))
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
@@ -76,6 +89,7 @@ class RiserVesselSB3VecEnv(VecEnv):
         if any(o != self._options[0] for o in self._options):
             raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
         obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
+        self._ramp_start[:] = 0.0
         self.reset_infos = _info_list(info, range(self.num_envs))
         self._reset_seeds()
         self._reset_options()
@@ -84,19 +98,26 @@ class RiserVesselSB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
+    def _period_action(self, period: int) -> np.ndarray:
+        """The action of ``period`` (1 to ``action_repeat``) of this agent step: held, or ramped."""
+        if not self.action_ramp:
+            return self._actions
+        target = self.task.check_action(self._actions).clip(-1.0, 1.0)
+        return self._ramp_start + (target - self._ramp_start) * (period / self.action_repeat)
+
     def _repeated_step(self):
-        """``action_repeat`` task steps under the held action; each env stops where it ends."""
-        obs, reward, terminated, truncated, info = self.task.step(self._actions, self._generators)
+        """``action_repeat`` task steps under the held (or ramped) action; each env stops where it ends."""
+        obs, reward, terminated, truncated, info = self.task.step(self._period_action(1), self._generators)
         if self.action_repeat == 1:
             return obs, reward, terminated, truncated, info
         reward = reward.copy()
         info = {key: np.array(value, copy=True) for key, value in info.items()}
         done = terminated | truncated
-        for _ in range(self.action_repeat - 1):
+        for period in range(2, self.action_repeat + 1):
             if done.all():
                 break
             live = ~done
-            step = self.task.step(self._actions, self._generators, skip=done if done.any() else None)
+            step = self.task.step(self._period_action(period), self._generators, skip=done if done.any() else None)
             obs[live] = step[0][live]
             reward[live] += step[1][live]
             terminated[live], truncated[live] = step[2][live], step[3][live]
@@ -106,6 +127,8 @@ class RiserVesselSB3VecEnv(VecEnv):
                 else:
                     info[key][live] = value[live]
             done |= live & (terminated | truncated)
+        if self.action_ramp:
+            self._ramp_start = self.task.check_action(self._actions).clip(-1.0, 1.0)
         return obs, reward, terminated, truncated, info
 
     def step_wait(self):
@@ -118,6 +141,7 @@ class RiserVesselSB3VecEnv(VecEnv):
         if dones.any():
             ids = np.flatnonzero(dones)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
+            self._ramp_start[ids] = 0.0
             for row, e in enumerate(ids):
                 infos[e]["terminal_observation"] = obs[e].copy()
                 self.reset_infos[e] = _info_list(reset_info, [row])[0]
@@ -160,6 +184,12 @@ class RiserVesselSB3VecEnv(VecEnv):
         state = self.__dict__.copy()
         state["_renderer"] = None
         return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if "action_ramp" not in state:  # pickled before the ramp existed (a held action)
+            self.action_ramp = False
+            self._ramp_start = np.zeros((self.num_envs, 3))
 
 
 #: Info entries that are ``(3,)`` arrays per env.

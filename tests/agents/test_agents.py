@@ -358,6 +358,24 @@ def test_the_rate_penalty_charges_the_rate_cost_in_training_only(tmp_path):
     assert summary["ppo/final_model"]["score"]["mean"] == pytest.approx(last["score"], rel=1e-9)
 
 
+def test_a_ramped_agent_is_evaluated_ramped(tmp_path):
+    """--action-ramp: recorded in config.json; the periodic evaluation and evaluate.py act the
+    ramp on the 0.1 s task alike (the same score), and differently from holding the action."""
+    out = _train(tmp_path, "ppo", "--no-residual", "--action-repeat", "4", "--action-ramp")
+    config = json.loads((out / "config.json").read_text())
+    assert config["action_ramp"] and config["action_repeat"] == 4
+    last = json.loads((out / "evaluations.json").read_text())[-1]
+    common = ["--episodes", "2", "--seed", str(config["eval_seed"]), "--env-kwargs", json.dumps(SHORT), "--no-plots"]
+    evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "eval")])
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
+    assert summary["ppo/final_model"]["score"]["mean"] == pytest.approx(last["score"], rel=1e-6)
+    config["action_ramp"] = False  # the same model, held instead
+    (out / "config.json").write_text(json.dumps(config))
+    evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "held")])
+    held = json.loads((tmp_path / "held" / "summary.json").read_text())["policies"]
+    assert held["ppo/final_model"]["score"]["mean"] != pytest.approx(last["score"], rel=1e-6)
+
+
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     run = _train(tmp_path, "ppo")
     out = tmp_path / "eval"

@@ -251,6 +251,7 @@ def test_an_atomic_write_cut_short_leaves_the_old_file(tmp_path):
         (["--hp", "use_sde=maybe"], "--hp use_sde expects a bool, got 'maybe'"),
         (["--algo", "sac", "--hp", "buffer_size=-1"], "--hp buffer_size must be an integer >= 1 for sac"),
         (["--algo", "sac", "--hp", "ent_coef=often"], "--hp ent_coef must be 'auto'"),
+        (["--no-residual", "--action-ramp"], "--action-ramp needs --action-repeat > 1"),
         (["--rate-penalty", "nan"], "--rate-penalty must be a finite number >= 0, got nan"),
         (["--algo", "td3", "--hp", "policy_delay=0"], "--hp policy_delay must be an integer >= 1 for td3"),
         (["--algo", "td3", "--hp", "target_policy_noise=-0.1"], "--hp target_policy_noise must be a finite number >= 0"),

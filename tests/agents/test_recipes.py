@@ -51,7 +51,7 @@ def _config(path: Path) -> dict:
 
 def _settings(config: dict) -> dict:
     keys = ("n_envs", "timesteps", "normalize", "normalize_reward", "action_repeat", "history", "hyperparameters")
-    keys += ("previous_action",) if "previous_action" in config else ()
+    keys += tuple(key for key in ("previous_action", "action_ramp") if key in config)
     out = {key: config[key] for key in keys}
     if config["residual"]:
         out.update(alpha=config["alpha"], base=config["base"])
@@ -138,6 +138,7 @@ def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
         ({"learning_rat": 1e-3}, "--hp expects key=value with key one of"),
         ({"policy_kwargs": "dict(ortho_init=False)"}, "policy_kwargs 'ortho_init'"),
         ({"env_kwargs": {"alpha": 0.3}}, "env_kwargs 'alpha' is not a task keyword"),
+        ({"env_wrapper": [{"riser_gym.wrappers.ActionRepeat": {"repeat": 10, "hold": 1}}]}, "takes repeat and ramp"),
         ({"env_kwargs": {"observation_windw": 10}}, "env_kwargs 'observation_windw' is not a task keyword"),
     ],
 )

@@ -1,4 +1,5 @@
-"""riser_gym.wrappers.ActionRepeat: the single-env form of the SB3 adapter's action_repeat."""
+"""riser_gym.wrappers.ActionRepeat: the single-env form of the SB3 adapter's action_repeat (held or
+ramped), and the evaluation's ActionRepeatPolicy."""
 
 from __future__ import annotations
 
@@ -13,16 +14,17 @@ from riser_gym.wrappers import ActionRepeat
 ENV = "RiserVessel3DRandom-v1"
 
 
+@pytest.mark.parametrize("ramp", [False, True], ids=["hold", "ramp"])
 @pytest.mark.parametrize("crash", [False, True], ids=["time-limit", "crash"])
-def test_action_repeat_equals_the_sb3_adapters_step_for_step(crash):
+def test_action_repeat_equals_the_sb3_adapters_step_for_step(crash, ramp):
     """Same seed, same actions: the same observations, summed rewards and cost parts, and the
-    episode ends at the same agent step (a crash within a repeat stops it there)."""
+    episode ends at the same agent step (a crash within a repeat stops it there); held or ramped."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     k, seed = 4, 7
     kwargs = {"max_episode_steps": 90, **({"displacement_limit": 10.6} if crash else {})}
-    wrapped = ActionRepeat(gym.make(ENV, **kwargs), repeat=k)
-    adapter = make_sb3_vec_env(ENV, num_envs=1, action_repeat=k, **kwargs)
+    wrapped = ActionRepeat(gym.make(ENV, **kwargs), repeat=k, ramp=ramp)
+    adapter = make_sb3_vec_env(ENV, num_envs=1, action_repeat=k, action_ramp=ramp, **kwargs)
     adapter.seed(seed)
     obs_w, _ = wrapped.reset(seed=seed)
     obs_a = adapter.reset()
@@ -70,6 +72,64 @@ def test_action_repeat_keeps_the_score_of_the_plain_task():
 def test_action_repeat_refuses_a_repeat_that_is_not_a_positive_integer(repeat):
     with pytest.raises(ValueError, match="repeat must be an integer >= 1"):
         ActionRepeat(gym.make(ENV), repeat=repeat)
+
+
+def test_a_ramp_needs_a_repeat_and_a_boolean():
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    with pytest.raises(ValueError, match="ramp needs repeat > 1"):
+        ActionRepeat(gym.make(ENV), repeat=1, ramp=True)
+    with pytest.raises(ValueError, match="action_ramp needs action_repeat > 1"):
+        make_sb3_vec_env(ENV, 1, action_repeat=1, action_ramp=True)
+    with pytest.raises(ValueError, match="ramp must be True or False"):
+        ActionRepeat(gym.make(ENV), repeat=4, ramp="yes")
+    with pytest.raises(ValueError, match="action_ramp must be True or False"):
+        make_sb3_vec_env(ENV, 1, action_repeat=4, action_ramp=1)
+
+
+class _LinearModel:
+    """A fixed deterministic 'agent': tanh of a seeded linear map of the observation."""
+
+    def __init__(self) -> None:
+        self.weights = np.random.default_rng(5).normal(0.0, 0.4, (12, 3))
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.tanh(np.asarray(obs)[..., :12] @ self.weights).astype(np.float32), state
+
+
+def test_a_ramped_agent_acts_alike_in_training_and_on_the_plain_task():
+    """The adapter's action_ramp (training) and agents.factory.ActionRepeatPolicy(ramp=True) on
+    the 0.1 s task (evaluation): the same applied forces, period by period (start + (a - start) i / k,
+    start the previous decision, zero at an episode's start), hence the same rewards; across an
+    episode end."""
+    from agents.factory import ActionRepeatPolicy, make_vec_env
+
+    k, n, kwargs = 4, 2, {"max_episode_steps": 30}
+    model = _LinearModel()
+    adapter = make_vec_env(ENV, n, kwargs, action_repeat=k, action_ramp=True)
+    plain = make_vec_env(ENV, n, kwargs)
+    policy = ActionRepeatPolicy(model, k, ramp=True)
+    adapter.seed(2)
+    plain.seed(2)
+    obs_a, obs_p = adapter.reset(), plain.reset()
+    start, starts = np.zeros((n, 3)), np.ones(n, dtype=bool)
+    for _ in range(12):  # 48 periods: one episode of 30 and part of the next
+        target, _ = model.predict(obs_a)
+        obs_a, reward_a, dones_a, infos_a = adapter.step(target)
+        total = np.zeros(n)
+        for period in range(1, k + 1):
+            action, _ = policy.predict(obs_p, episode_start=starts)
+            np.testing.assert_allclose(action, start + (target - start) * period / k, rtol=1e-6, atol=1e-7)
+            obs_p, reward_p, dones_p, infos_p = plain.step(action)
+            forces = np.array([info["force"] for info in infos_p])
+            np.testing.assert_allclose(forces / np.array([1e7, 1e7, 2e6]), action, rtol=1e-6)
+            total += reward_p
+            starts = dones_p
+            if dones_p.any():
+                break
+        np.testing.assert_allclose(reward_a, total, rtol=1e-5)
+        np.testing.assert_array_equal(dones_a, dones_p)
+        start = np.where(dones_a[:, None], 0.0, target)
 
 
 def test_previous_action_equals_the_sb3_stacks_step_for_step():
