@@ -9,14 +9,23 @@
 # On the random task the observations are normalised too (--normalize): its initial slope rates
 # reach 40 observation units, and without it the recipe degrades there (119 to 212).
 # REPEAT (default 10) and GAMMA (default 0.99) change the decision interval and the discount
-# (the run directory's name then says so); STEPS stays in decisions.
-# Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
+# (the run directory's name then says so); STEPS stays in decisions. RAMP=1 / RAMP=0 ramps each
+# action in over its interval (--action-ramp) / holds it, whatever the recipe says (the name
+# then says ramp / hold).
+# Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] [RAMP=0|1] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
 set -euo pipefail
 env="$1"; shift
 repeat="${REPEAT:-10}"; gamma="${GAMMA:-0.99}"
 variant=""
 [ "$repeat" = 10 ] || variant="${variant}_repeat${repeat}"
 [ "$gamma" = 0.99 ] || variant="${variant}_gamma${gamma}"
+ramp=()
+case "${RAMP:-}" in
+  1) ramp=(--action-ramp); variant="${variant}_ramp" ;;
+  0) ramp=(--no-action-ramp); variant="${variant}_hold" ;;
+  "") ;;
+  *) echo "RAMP must be 0 or 1" >&2; exit 2 ;;
+esac
 for seed in "$@"; do
   out="runs/scratch_ppo/${env}_ppo_scratch${variant}_s${seed}"
   if [ -f "$out/config.json" ]; then
@@ -24,6 +33,6 @@ for seed in "$@"; do
   else
     python train.py --algo ppo --no-residual --env "$env" --recipe --timesteps "${STEPS:-200000}" \
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
-      --action-repeat "$repeat" --hp gamma="$gamma" --out "$out" --no-progress
+      --action-repeat "$repeat" --hp gamma="$gamma" "${ramp[@]}" --out "$out" --no-progress
   fi
 done
