@@ -1,6 +1,6 @@
 """How much the decision interval costs: the tuned PD and the adaptive law with each action held
 for k control periods (``agents.factory.ActionRepeatPolicy``, as an agent trained with
-``--action-repeat k`` acts), and the PPO runs of the decision-interval study, on the held-out
+``--action-repeat k`` acts), or ramped in over them (``--action-ramp``), and the PPO runs of the decision-interval study, on the held-out
 seeds 20000-20019. Writes ``results/diagnostics/decision_interval.md``.
 
     python results/decision_interval.py [run_dir ...]
@@ -24,10 +24,10 @@ EPISODES, SEED = 20, 20_000
 REPEATS = (1, 2, 5, 10)
 
 
-def held_law(name: str, env_id: str, repeat: int) -> float:
+def held_law(name: str, env_id: str, repeat: int, ramp: bool = False) -> float:
     venv = make_vec_env(env_id, EPISODES)
     law = POLICY_NAMES[name].from_env(venv)
-    metrics, _ = run_episodes(ActionRepeatPolicy(law, repeat) if repeat > 1 else law, venv, SEED)
+    metrics, _ = run_episodes(ActionRepeatPolicy(law, repeat, ramp) if repeat > 1 else law, venv, SEED)
     return float(np.mean(metrics["score"]))
 
 
@@ -37,13 +37,17 @@ def main(runs: list[str]) -> None:
         for repeat in REPEATS:
             scores = [held_law(name, env_id, repeat) for env_id in TASKS]
             lines.append(f"| {name}, held | {0.1 * repeat:.1f} s | " + " | ".join(f"{s:.1f}" for s in scores) + " |")
+        for repeat in REPEATS[1:]:
+            scores = [held_law(name, env_id, repeat, ramp=True) for env_id in TASKS]
+            lines.append(f"| {name}, ramped | {0.1 * repeat:.1f} s | " + " | ".join(f"{s:.1f}" for s in scores) + " |")
     for run in runs:
         env_id = next(t for t in TASKS if Path(run).name.startswith(t + "_"))
         policy, venv = load_policy(run, env_id, EPISODES)
         metrics, _ = run_episodes(policy, venv, SEED)
         repeat = getattr(policy, "repeat", 1)
+        name = Path(run).name + (" (ramped)" if getattr(policy, "ramp", False) else "")
         cells = [f"{np.mean(metrics['score']):.1f}" if t == env_id else "-" for t in TASKS]
-        lines.append(f"| {Path(run).name} | {0.1 * repeat:.1f} s | " + " | ".join(cells) + " |")
+        lines.append(f"| {name} | {0.1 * repeat:.1f} s | " + " | ".join(cells) + " |")
     table = "\n".join(lines)
     out = ROOT / "results" / "diagnostics" / "decision_interval.md"
     out.write_text(

@@ -13,14 +13,17 @@ for task in RiserVessel3D RiserVessel3DRandom; do
     --out results/"$env"
 done
 python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version
-# learning curves (validation seeds 10000+): PPO from scratch (5 seeds), residual PPO with the
-# recipe (3 seeds nominal, 1 random), SAC from scratch (3 seeds nominal, 1 random)
+# learning curves (validation seeds 10000+): PPO from scratch (the recipe, actions ramped; and
+# the held recipe before it, 5 seeds), residual PPO with the recipe (3 seeds per task), SAC from
+# scratch (3 seeds nominal, 1 random)
 for task in RiserVessel3D RiserVessel3DRandom; do
   python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch results/models/"$task"-v1_ppo_scratch_s*
+  python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch_hold results/models/"$task"-v1_ppo_scratch_hold_s*
   python results/learning_curves.py results/curves/"$task"-v1_ppo_residual_recipe results/models/"$task"-v1_ppo_residual_recipe_1M_s*
   python results/learning_curves.py results/curves/"$task"-v1_sac_scratch results/models/"$task"-v1_sac_scratch_s*
 done
 # the gradient-trained policies' training curves (python -m agents.apg; 3 seeds per task; the
-# residual on PD with 20 s windows, random task, 3 seeds)
+# residual on PD with 20 s windows, random task, 3 seeds; the residual with rate penalty 50,
+# nominal task, 3 seeds)
 python results/apg_curve.py results/curves/apg.png results/models/*_apg_s* results/models/*_apg_residual_s* \
-  results/models/*_apg_residual_on_pd_w200_s*
+  results/models/*_apg_residual_on_pd_w200_s* results/models/*_apg_residual_rate50_s*

@@ -11,7 +11,9 @@
 # control, or the base law); under rl-zoo3, SB3's orthogonal init (gain 0.01) of PPO's head is
 # close to it.
 
-# From scratch, nominal plant: 94.7 +- 3.3 held-out (-50% vs the adaptive law), 5 seeds, 0/100 diverged.
+# From scratch, nominal plant. 1 s decisions, each ramped in linearly from the previous one over
+# its 10 periods (ramp: a held step pays its whole change in one period's rate cost; measured in
+# results/README.md, "The held step"). Held-out results: results/headline.md, "ppo scratch".
 RiserVessel3D-v1: &scratch
   n_envs: 64
   n_timesteps: 200000
@@ -20,6 +22,7 @@ RiserVessel3D-v1: &scratch
   env_wrapper:
     - riser_gym.wrappers.ActionRepeat:
         repeat: 10
+        ramp: true
   learning_rate: 1.0e-4
   n_steps: 256
   batch_size: 256
@@ -32,8 +35,8 @@ RiserVessel3D-v1: &scratch
   sde_sample_freq: 4
   policy_kwargs: "dict(log_std_init=-3.0, squash_output=True, net_arch=[64, 64])"
 
-# From scratch, randomised plants: 48.2 +- 3.1 held-out (-49%), 5 seeds. The observations are
-# normalised too: the random task's initial slope rates reach 40 observation units.
+# From scratch, randomised plants. The observations are normalised too: the random task's
+# initial slope rates reach 40 observation units.
 RiserVessel3DRandom-v1: &random
   <<: *scratch
   normalize: "{'norm_obs': True, 'norm_reward': True}"
