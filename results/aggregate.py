@@ -50,6 +50,7 @@ LABELS = {
     "apg residual on lqg": "APG, residual on LQG (the law held constant), 5 s windows",
     "sac scratch": "**SAC from scratch, recipe, 300k env steps**",
     "ppo residual recipe 1M": "residual PPO on the adaptive law, the from-scratch recipe, 1M",
+    "ppo residual recipe 2M": "residual PPO on the adaptive law, the from-scratch recipe, 2M",
     "ppo plain": "PPO from scratch, 50k",
     "sac plain": "SAC from scratch, 50k",
     "sac residual": "residual SAC, 50k",
