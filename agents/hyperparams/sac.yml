@@ -11,7 +11,8 @@
 # no uniform-random warm-up (learning_starts 0: SB3's warm-up episodes score ~21 000, 90x zero
 # control), the entropy coefficient starting at 0.01 instead of SB3's 1 (the entropy bonus
 # outweighed the task's normalised cost), and the previous action observed (the rate cost
-# depends on it).
+# depends on it). The 1 s decisions are held, not ramped as PPO's: trained ramped, SAC crashed in its
+# first evaluations on both tasks (results/README.md).
 RiserVessel3D-v1: &scratch
   n_envs: 8
   n_timesteps: 30000
