@@ -55,9 +55,8 @@ class TorchTask:
         task = vec.unwrapped.task
         config = task.config
         if config.observation_window != 1:
-            raise ValueError(
-                f"the torch task observes the last period: observation_window must be 1, got {config.observation_window}"
-            )
+            window = config.observation_window
+            raise ValueError(f"the torch task observes the last period: observation_window must be 1, got {window}")
         self.sim = task.sim
         self.inverse_scales = torch.as_tensor(task._inverse_scales)
         self.node_weights = torch.as_tensor(task._node_weights)
@@ -320,7 +319,10 @@ def main(argv: list[str] | None = None) -> None:
     config = {
         "env": args.env,
         "hidden": list(hidden),
-        **{k: getattr(args, k) for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha", "rate_penalty")},
+        **{
+            k: getattr(args, k)
+            for k in ("iterations", "batch", "window", "lr", "seed", "residual_alpha", "rate_penalty")
+        },
     }
     if args.residual_alpha is not None:
         config["base"] = args.base

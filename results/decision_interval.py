@@ -1,7 +1,7 @@
 """How much the decision interval costs: the tuned PD and the adaptive law with each action held
 for k control periods (``agents.factory.ActionRepeatPolicy``, as an agent trained with
-``--action-repeat k`` acts), or ramped in over them (``--action-ramp``), and the PPO runs of the decision-interval study, on the held-out
-seeds 20000-20019. Writes ``results/diagnostics/decision_interval.md``.
+``--action-repeat k`` acts), or ramped in over them (``--action-ramp``), and the PPO runs of the
+decision-interval study, on the held-out seeds 20000-20019. Writes ``results/diagnostics/decision_interval.md``.
 
     python results/decision_interval.py [run_dir ...]
 """

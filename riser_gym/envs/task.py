@@ -160,9 +160,7 @@ class TaskConfig:
         object.__setattr__(self, "domain_randomization", bool(self.domain_randomization))
         for name in ("displacement_noise", "slope_noise"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
-        object.__setattr__(
-            self, "observation_window", check_integer("observation_window", self.observation_window, 1)
-        )
+        object.__setattr__(self, "observation_window", check_integer("observation_window", self.observation_window, 1))
         for name in ("displacement_weight", "effort_weight", "rate_weight"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         object.__setattr__(self, "displacement_limit", _number("displacement_limit", self.displacement_limit))

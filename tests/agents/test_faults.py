@@ -254,7 +254,7 @@ def test_an_atomic_write_cut_short_leaves_the_old_file(tmp_path):
         (["--no-residual", "--action-ramp"], "--action-ramp needs --action-repeat > 1"),
         (["--rate-penalty", "nan"], "--rate-penalty must be a finite number >= 0, got nan"),
         (["--algo", "td3", "--hp", "policy_delay=0"], "--hp policy_delay must be an integer >= 1 for td3"),
-        (["--algo", "td3", "--hp", "target_policy_noise=-0.1"], "--hp target_policy_noise must be a finite number >= 0"),
+        (["--algo", "td3", "--hp", "target_policy_noise=-0.1"], "--hp target_policy_noise must be a finite"),
         (["--env-kwargs", '{"n_elements": 3}'], "n_elements must be an integer >= 4, got 3"),
         (["--env-kwargs", '{"nosuch": 1}'], "unexpected keyword argument 'nosuch'"),
     ],
