@@ -157,3 +157,24 @@ def test_previous_action_equals_the_sb3_stacks_step_for_step():
             obs_w, _ = wrapped.reset()
         np.testing.assert_array_equal(obs_w, obs_s[0])
     assert wrapped.observation_space.contains(obs_w)
+
+
+def test_an_adapter_pickled_before_the_ramp_existed_loads_holding():
+    """Checkpoints of earlier versions hold SB3 adapters without the ramp's state: they load
+    holding their actions and step as a current pickle does."""
+    import pickle
+
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    adapter = make_sb3_vec_env(ENV, num_envs=2, action_repeat=3, max_episode_steps=20)
+    adapter.seed(1)
+    adapter.reset()
+    current = pickle.loads(pickle.dumps(adapter))
+    del adapter.action_ramp, adapter._ramp_start  # what an earlier version's adapter lacked
+    old = pickle.loads(pickle.dumps(adapter))
+    assert old.action_ramp is False
+    action = np.full((2, 3), 0.1, np.float32)
+    for _ in range(8):  # across an episode end and its reset
+        a, b = old.step(action), current.step(action)
+        np.testing.assert_array_equal(a[0], b[0])
+        np.testing.assert_array_equal(a[1], b[1])
