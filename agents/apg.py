@@ -88,8 +88,12 @@ class TorchTask:
         mean_square = ((x**2).sum(dim=1) * self.node_weights).sum(dim=1)
         cost = self.weights[0] * mean_square + self.weights[1] * (action**2).sum(dim=1)
         if previous_action is not None:
-            cost = cost + rate_penalty * self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
+            cost = cost + rate_penalty * self.rate_cost(action, previous_action)
         return cost
+
+    def rate_cost(self, action: torch.Tensor, previous_action: torch.Tensor) -> torch.Tensor:
+        """``w_du |a - a_prev|^2`` per env."""
+        return self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
 
 
 def _episodes(env_id: str, n: int, seed: int, env_kwargs: dict):
@@ -178,7 +182,7 @@ def train(
         horizon = vec.unwrapped.task.config.max_episode_steps or 1000
         for _ in range(0, horizon, window):
             total = torch.zeros((), dtype=torch.float64)  # the task's cost (the curve)
-            loss = torch.zeros((), dtype=torch.float64)  # what is differentiated
+            rates = torch.zeros((), dtype=torch.float64)  # its rate part
             for _ in range(window):
                 action = policy(observation)
                 if law is not None:
@@ -196,14 +200,15 @@ def train(
                     state["h"],
                 )
                 total = total + task.cost(x, action, previous_action).mean()
-                if rate_penalty != 1.0:
-                    loss = loss + task.cost(x, action, previous_action, rate_penalty).mean()
+                if rate_penalty != 1.0 and previous_action is not None:
+                    rates = rates + task.rate_cost(action, previous_action).mean()
                 sample = task.sample(x, generator)
                 observation, previous, previous_action = task.observe(sample, previous), sample, action
                 if law is not None:
                     base_action = base_action_of(law, observation, False)
             optimizer.zero_grad()
-            ((total if rate_penalty == 1.0 else loss) / window).backward()
+            # the loss charges the rate part rate_penalty times
+            ((total + (rate_penalty - 1.0) * rates) / window).backward()
             torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
             optimizer.step()
             curve.append(

@@ -1,12 +1,21 @@
-"""The one validation helper for numbers: a clear ``ValueError`` that names the parameter and
-its allowed range (bools are refused as numbers, NaN and inf as finite ones)."""
+"""The validation helpers for numbers and flags: a clear ``ValueError`` that names the parameter
+and its allowed range (bools are refused as numbers, NaN and inf as finite ones)."""
 
 from __future__ import annotations
 
 import math
 from numbers import Integral, Real
 
-__all__ = ["check_integer", "check_number"]
+import numpy as np
+
+__all__ = ["check_boolean", "check_integer", "check_number"]
+
+
+def check_boolean(name: str, value) -> bool:
+    """``value`` as a ``bool``, if it is one (numpy's included; not 0, 1 or a string)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
 
 
 def check_integer(name: str, value, minimum: int | None = None) -> int:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from riser_gym.checks import check_integer
+from riser_gym.checks import check_boolean, check_integer
 from riser_gym.envs.task import COST_KEYS
 
 __all__ = ["ActionRepeat", "PreviousAction", "previous_action_space"]
@@ -35,9 +35,7 @@ class ActionRepeat(gym.Wrapper):
     def __init__(self, env: gym.Env, repeat: int = 10, ramp: bool = False) -> None:
         super().__init__(env)
         check_integer("repeat", repeat, 1)
-        if not isinstance(ramp, (bool, np.bool_)):
-            raise ValueError(f"ramp must be True or False, got {ramp!r}")
-        if ramp and repeat == 1:
+        if check_boolean("ramp", ramp) and repeat == 1:
             raise ValueError("ramp needs repeat > 1 (a ramp over one period is a held action)")
         self.repeat, self.ramp = int(repeat), bool(ramp)
         self._start = np.zeros(env.action_space.shape)

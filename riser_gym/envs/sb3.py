@@ -30,7 +30,7 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
-from riser_gym.checks import check_integer
+from riser_gym.checks import check_boolean, check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
 from riser_gym.envs.task import COST_KEYS, INFO_KEYS, RiserTask, TaskConfig
 from riser_gym.envs.vector import seeded_generators
@@ -62,9 +62,7 @@ class RiserVesselSB3VecEnv(VecEnv):
     ) -> None:
         check_integer("num_envs", num_envs, 1)
         check_integer("action_repeat", action_repeat, 1)
-        if not isinstance(action_ramp, (bool, np.bool_)):
-            raise ValueError(f"action_ramp must be True or False, got {action_ramp!r}")
-        if action_ramp and action_repeat == 1:
+        if check_boolean("action_ramp", action_ramp) and action_repeat == 1:
             raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
         self.action_repeat = int(action_repeat)
         self.action_ramp = bool(action_ramp)
@@ -98,16 +96,17 @@ class RiserVesselSB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
-    def _period_action(self, period: int) -> np.ndarray:
-        """The action of ``period`` (1 to ``action_repeat``) of this agent step: held, or ramped."""
+    def _period_action(self, target: np.ndarray, period: int) -> np.ndarray:
+        """The action of ``period`` (1 to ``action_repeat``) of this agent step: held, or ramped
+        towards ``target`` (the agent's action, clipped)."""
         if not self.action_ramp:
             return self._actions
-        target = self.task.check_action(self._actions).clip(-1.0, 1.0)
         return self._ramp_start + (target - self._ramp_start) * (period / self.action_repeat)
 
     def _repeated_step(self):
         """``action_repeat`` task steps under the held (or ramped) action; each env stops where it ends."""
-        obs, reward, terminated, truncated, info = self.task.step(self._period_action(1), self._generators)
+        target = self.task.check_action(self._actions).clip(-1.0, 1.0) if self.action_ramp else None
+        obs, reward, terminated, truncated, info = self.task.step(self._period_action(target, 1), self._generators)
         if self.action_repeat == 1:
             return obs, reward, terminated, truncated, info
         reward = reward.copy()
@@ -117,7 +116,8 @@ class RiserVesselSB3VecEnv(VecEnv):
             if done.all():
                 break
             live = ~done
-            step = self.task.step(self._period_action(period), self._generators, skip=done if done.any() else None)
+            skip = done if done.any() else None
+            step = self.task.step(self._period_action(target, period), self._generators, skip=skip)
             obs[live] = step[0][live]
             reward[live] += step[1][live]
             terminated[live], truncated[live] = step[2][live], step[3][live]
@@ -128,7 +128,7 @@ class RiserVesselSB3VecEnv(VecEnv):
                     info[key][live] = value[live]
             done |= live & (terminated | truncated)
         if self.action_ramp:
-            self._ramp_start = self.task.check_action(self._actions).clip(-1.0, 1.0)
+            self._ramp_start = target
         return obs, reward, terminated, truncated, info
 
     def step_wait(self):

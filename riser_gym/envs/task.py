@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from riser_gym.checks import check_integer, check_number
+from riser_gym.checks import check_boolean, check_integer, check_number
 from riser_gym.disturbances import resolve_distributed_load, resolve_vessel_disturbance
 from riser_gym.envs import _boundary
 from riser_gym.envs.randomization import DomainRandomization
@@ -155,9 +155,9 @@ class TaskConfig:
         object.__setattr__(
             self, "n_elements", _number("n_elements", self.n_elements, low=4, strict=False, integer=True)
         )
-        if not isinstance(self.domain_randomization, (bool, np.bool_)):
-            raise ValueError(f"domain_randomization must be True or False, got {self.domain_randomization!r}")
-        object.__setattr__(self, "domain_randomization", bool(self.domain_randomization))
+        object.__setattr__(
+            self, "domain_randomization", check_boolean("domain_randomization", self.domain_randomization)
+        )
         for name in ("displacement_noise", "slope_noise"):
             object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
         object.__setattr__(self, "observation_window", check_integer("observation_window", self.observation_window, 1))
