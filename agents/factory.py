@@ -18,6 +18,7 @@ from riser_gym.checks import check_integer
 __all__ = [
     "ALGORITHM_CLASSES",
     "ActionRepeatPolicy",
+    "ActionScaleVecEnv",
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
@@ -61,6 +62,7 @@ def make_vec_env(
     previous_action: bool = False,
     rate_penalty: float = 1.0,
     action_ramp: bool = False,
+    action_scale: float = 1.0,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -80,8 +82,11 @@ def make_vec_env(
     (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``).
     ``rate_penalty`` (training only, like ``normalize_reward``): the reward the agent learns from
     charges the rate cost this many times (:class:`RatePenaltyVecEnv`, above the monitor, which
-    keeps the score)."""
+    keeps the score). ``action_scale`` in (0, 1]: a from-scratch agent's unit action is this
+    fraction of the force limits (:class:`ActionScaleVecEnv`, below the previous action the agent
+    observes; in training and evaluation alike)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
+    from riser_gym.wrappers import check_action_scale
 
     check_env_id(env_id)
     if residual and action_repeat != 1:
@@ -90,6 +95,8 @@ def make_vec_env(
             f"action_repeat must be 1 for a residual agent (its base law acts every period), got {action_repeat}"
         )
     check_integer("history", history, 1)
+    if check_action_scale(action_scale) != 1.0 and residual:
+        raise ValueError(f"action_scale must be 1 for a residual agent (its size is alpha), got {action_scale}")
     venv: VecEnv = make_sb3_vec_env(
         env_id, num_envs=n_envs, action_repeat=action_repeat, action_ramp=action_ramp, **(env_kwargs or {})
     )
@@ -101,6 +108,8 @@ def make_vec_env(
         raise ValueError(f"base must be one of {sorted(POLICY_NAMES)}, got {base!r}")
     if residual:
         venv = ResidualVecEnv(venv, alpha=alpha, smoothing=smoothing, base=POLICY_NAMES[base].from_env(venv))
+    if action_scale != 1.0:
+        venv = ActionScaleVecEnv(venv, action_scale)
     if previous_action:
         venv = PreviousActionVecEnv(venv)
     if history > 1:  # below the normaliser: off-policy agents store its original (stacked) obs
@@ -125,6 +134,7 @@ def agent_stack(config: dict) -> dict:
         "smoothing": config.get("smoothing", 0.0),
         "base": config.get("base", "adaptive"),
         "previous_action": config.get("previous_action", False),
+        "action_scale": config.get("action_scale", 1.0),
     }
 
 
@@ -147,6 +157,30 @@ class RatePenaltyVecEnv(VecEnvWrapper):
         obs, rewards, dones, infos = self.venv.step_wait()
         extra = np.array([info["rate_cost"] for info in infos], dtype=np.float64)
         return obs, (rewards - (self.factor - 1.0) * extra).astype(rewards.dtype), dones, infos
+
+
+class ActionScaleVecEnv(VecEnvWrapper):
+    """The agent's action, clipped to ``[-1, 1]``, times ``scale`` in (0, 1]: its unit action is
+    ``scale`` of the force limits. Off-policy agents from scratch push their early actions to
+    the bounds, where the riser crashes; the good policies stay within 0.2-0.3 of the limits.
+    Agent-side: the task and its score are unchanged (the batched form of
+    :class:`riser_gym.wrappers.ActionScale`)."""
+
+    def __init__(self, venv: VecEnv, scale: float) -> None:
+        from riser_gym.wrappers import check_action_scale
+
+        super().__init__(venv)
+        self.scale = check_action_scale(scale)
+
+    def reset(self) -> np.ndarray:
+        return self.venv.reset()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        # NaN passes the clip, so the task still refuses it by name
+        self.venv.step_async(np.clip(np.asarray(actions, dtype=float), -1.0, 1.0) * self.scale)
+
+    def step_wait(self):
+        return self.venv.step_wait()
 
 
 class PreviousActionVecEnv(VecEnvWrapper):

@@ -73,30 +73,50 @@ def _literal(text, what: str):
         raise ValueError(f"{what}: {text!r} is not a literal or dict(...) of literals") from error
 
 
-#: The agent-side wrappers train.py knows, as rl-zoo3 names them, and the setting each is.
-_WRAPPERS = {"riser_gym.wrappers.ActionRepeat": "action_repeat", "riser_gym.wrappers.PreviousAction": "previous_action"}
+#: The agent-side wrappers train.py knows, as rl-zoo3 names them, in the order they must be listed
+#: (rl-zoo3 applies the list in order, the first innermost, as train.py stacks them).
+_WRAPPERS = {
+    "riser_gym.wrappers.ActionRepeat": "action_repeat",
+    "riser_gym.wrappers.ActionScale": "action_scale",
+    "riser_gym.wrappers.PreviousAction": "previous_action",
+}
+_WRAPPER_KWARGS = {"action_repeat": ("repeat", "ramp"), "action_scale": ("scale",), "previous_action": ()}
 
 
 def _wrappers(wrappers, source: str) -> dict:
-    """``{action_repeat, action_ramp, previous_action}`` of an ``env_wrapper`` entry (rl-zoo3 applies the list
-    in order, the first innermost: PreviousAction must come after ActionRepeat, as train.py
-    stacks them)."""
-    settings = {"action_repeat": 1, "action_ramp": False, "previous_action": False}
+    """``{action_repeat, action_ramp, action_scale, previous_action}`` of an ``env_wrapper`` entry,
+    each wrapper at most once and in :data:`_WRAPPERS`' order (PreviousAction outermost: the
+    agent observes its own action, before ActionScale scales it)."""
+    from riser_gym.wrappers import check_action_scale
+
+    settings = {"action_repeat": 1, "action_ramp": False, "action_scale": 1.0, "previous_action": False}
+    order = list(_WRAPPERS.values())
+    seen: list[str] = []
     wrappers = [] if wrappers is None else wrappers if isinstance(wrappers, list) else [wrappers]
     for wrapper in wrappers:
         name, kwargs = next(iter(wrapper.items())) if isinstance(wrapper, dict) else (wrapper, {})
         if name not in _WRAPPERS:
             raise ValueError(f"{source}: env_wrapper {name!r} is not one train.py knows {sorted(_WRAPPERS)}")
-        if _WRAPPERS[name] == "action_repeat":
-            if settings["previous_action"]:
-                raise ValueError(f"{source}: env_wrapper lists PreviousAction before ActionRepeat")
-            if settings["action_repeat"] > 1:
-                raise ValueError(f"{source}: env_wrapper lists ActionRepeat twice")
-            unknown = set(kwargs or {}) - {"repeat", "ramp"}
-            if unknown:
-                raise ValueError(f"{source}: ActionRepeat takes repeat and ramp, not {sorted(unknown)}")
-            settings["action_repeat"] = int((kwargs or {}).get("repeat", 10))
-            settings["action_ramp"] = bool((kwargs or {}).get("ramp", False))
+        setting, kwargs, short = _WRAPPERS[name], kwargs or {}, name.rsplit(".", 1)[1]
+        if setting in seen:
+            raise ValueError(f"{source}: env_wrapper lists {short} twice")
+        later = [s for s in seen if order.index(s) > order.index(setting)]
+        if later:
+            before = [n.rsplit(".", 1)[1] for n, s in _WRAPPERS.items() if s in later]
+            raise ValueError(f"{source}: env_wrapper lists {', '.join(before)} before {short}")
+        seen.append(setting)
+        unknown = set(kwargs) - set(_WRAPPER_KWARGS[setting])
+        if unknown:
+            allowed = " and ".join(_WRAPPER_KWARGS[setting]) or "no arguments"
+            raise ValueError(f"{source}: {short} takes {allowed}, not {sorted(unknown)}")
+        if setting == "action_repeat":
+            settings["action_repeat"] = int(kwargs.get("repeat", 10))
+            settings["action_ramp"] = bool(kwargs.get("ramp", False))
+        elif setting == "action_scale":
+            try:
+                settings["action_scale"] = check_action_scale(kwargs.get("scale", 1.0))
+            except ValueError as error:
+                raise ValueError(f"{source}: ActionScale: {error}") from error
         else:
             settings["previous_action"] = True
     return settings

@@ -77,6 +77,7 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> 
             "history": recipe["history"],
             "previous_action": recipe.get("previous_action", False),
             "action_ramp": recipe.get("action_ramp", False),
+            "action_scale": recipe.get("action_scale", 1.0),
         }
         venv = TimedVecEnv(make_vec_env(ENV, n_envs, action_repeat=repeat, gamma=hp["gamma"], **stack))
     if algo != "ppo":

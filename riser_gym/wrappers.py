@@ -15,6 +15,15 @@ adapter's ``action_ramp``.
 :class:`PreviousAction` appends the agent's previous action to the observation: the rate cost
 ``w_du |a_k - a_{k-1}|^2`` depends on it, and the sensors do not show it. The form of
 ``train.py --previous-action`` (``agents.factory.PreviousActionVecEnv``) for any library.
+
+:class:`ActionScale` bounds the agent to a fraction of the force limits: the agent acts in
+``[-1, 1]`` and the task receives ``scale`` times that. The score is the task's, in the task's
+units (a policy trained with it is a policy of the plain task whose force never exceeds
+``scale`` of the limits). The good policies here stay within 0.2-0.3 of the transverse limits,
+while an off-policy agent's early, critic-driven actions go to the bounds and crash the riser
+(results/README.md, "SAC and TD3 with a bounded force"). The form of ``train.py --action-scale``
+(``agents.factory.ActionScaleVecEnv``) for any library; with :class:`ActionRepeat` and
+:class:`PreviousAction`, it goes between them (the agent observes its own, unscaled action).
 """
 
 from __future__ import annotations
@@ -22,10 +31,10 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from riser_gym.checks import check_boolean, check_integer
+from riser_gym.checks import check_boolean, check_integer, check_number
 from riser_gym.envs.task import COST_KEYS
 
-__all__ = ["ActionRepeat", "PreviousAction", "previous_action_space"]
+__all__ = ["ActionRepeat", "ActionScale", "PreviousAction", "previous_action_space"]
 
 
 class ActionRepeat(gym.Wrapper):
@@ -58,6 +67,24 @@ class ActionRepeat(gym.Wrapper):
                 break
         self._start = target
         return obs, total, terminated, truncated, {**info, **costs}
+
+
+class ActionScale(gym.ActionWrapper):
+    """The agent's action, clipped to the action space, times ``scale`` in (0, 1]: the agent's
+    unit action is ``scale`` of the force limits."""
+
+    def __init__(self, env: gym.Env, scale: float = 1.0) -> None:
+        super().__init__(env)
+        self.scale = check_action_scale(scale)
+
+    def action(self, action):
+        space = self.env.action_space  # float64, as the SB3 form
+        return np.clip(np.asarray(action, dtype=float), space.low, space.high) * self.scale
+
+
+def check_action_scale(scale) -> float:
+    """``scale`` as a float, if it is in (0, 1] (a fraction of the force limits)."""
+    return check_number("action_scale", scale, 0.0, 1.0, low_open=True)
 
 
 def previous_action_space(observation_space: gym.spaces.Box, action_space: gym.spaces.Box) -> gym.spaces.Box:

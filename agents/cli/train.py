@@ -113,6 +113,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --action-repeat k: ramp each action in from the previous one over its k periods "
         "(a first-order hold) instead of holding it; evaluation acts alike (default: off)",
     )
+    parser.add_argument(
+        "--action-scale",
+        type=float,
+        default=1.0,
+        help="from scratch: the agent's unit action is this fraction, in (0, 1], of the force limits "
+        "(the task and its score unchanged; the good policies stay within 0.2-0.3 of them; default: 1)",
+    )
     parser.add_argument("--history", type=int, default=1, help="observations stacked for the agent (default: 1)")
     parser.add_argument(
         "--previous-action",
@@ -200,6 +207,14 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         (args.action_repeat >= 1, f"--action-repeat must be >= 1, got {args.action_repeat}"),
         (not args.action_ramp or args.action_repeat > 1, "--action-ramp needs --action-repeat > 1"),
         (
+            math.isfinite(args.action_scale) and 0.0 < args.action_scale <= 1.0,
+            f"--action-scale must be in (0, 1], got {args.action_scale}",
+        ),
+        (
+            args.action_scale == 1.0 or not args.residual,
+            "--action-scale needs --no-residual (a residual's size is --alpha)",
+        ),
+        (
             args.action_repeat == 1 or not args.residual,
             "--action-repeat needs --no-residual (a residual's base law acts every period)",
         ),
@@ -233,6 +248,7 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         "rate_penalty": args.rate_penalty,
         "action_repeat": args.action_repeat,
         "action_ramp": args.action_ramp,
+        "action_scale": args.action_scale,
         "zero_init": args.residual if args.zero_init is None else args.zero_init,
         "smoothing": args.smoothing,
         "base": args.base,

@@ -18,6 +18,7 @@ TRAIN_KEYS = {
     "normalize_reward",
     "action_repeat",
     "action_ramp",
+    "action_scale",
     "zero_init",
     "recipe",
     "previous_action",

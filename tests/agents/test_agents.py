@@ -376,6 +376,34 @@ def test_a_ramped_agent_is_evaluated_ramped(tmp_path):
     assert held["ppo/final_model"]["score"]["mean"] != pytest.approx(last["score"], rel=1e-6)
 
 
+def test_a_scaled_agent_is_evaluated_scaled(tmp_path):
+    """--action-scale: recorded in config.json; evaluate.py rebuilds the scale (the periodic
+    evaluation's score), every force stays within the scale of the limits, and the same model
+    unscaled scores differently."""
+    from agents.factory import load_policy
+
+    out = _train(tmp_path, "ppo", "--no-residual", "--action-scale", "0.25")
+    config = json.loads((out / "config.json").read_text())
+    assert config["action_scale"] == 0.25
+    last = json.loads((out / "evaluations.json").read_text())[-1]
+    common = ["--episodes", "2", "--seed", str(config["eval_seed"]), "--env-kwargs", json.dumps(SHORT), "--no-plots"]
+    evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "eval")])
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
+    assert summary["ppo/final_model"]["score"]["mean"] == pytest.approx(last["score"], rel=1e-6)
+    policy, venv = load_policy(str(out / "final_model.zip"), "RiserVessel3D-v1", 2, SHORT)
+    obs, forces = venv.reset(), []
+    for _ in range(SHORT["max_episode_steps"]):
+        obs, _, _, infos = venv.step(policy.predict(obs, deterministic=True)[0])
+        forces += [info["force"] / np.array([1e7, 1e7, 2e6]) for info in infos]
+    peak = np.abs(forces).max()
+    assert 0.0 < peak <= 0.25 + 1e-9
+    config["action_scale"] = 1.0  # the same model, unscaled
+    (out / "config.json").write_text(json.dumps(config))
+    evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "unscaled")])
+    unscaled = json.loads((tmp_path / "unscaled" / "summary.json").read_text())["policies"]
+    assert unscaled["ppo/final_model"]["score"]["mean"] != pytest.approx(last["score"], rel=1e-6)
+
+
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     run = _train(tmp_path, "ppo")
     out = tmp_path / "eval"

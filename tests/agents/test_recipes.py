@@ -139,6 +139,19 @@ def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
         ({"policy_kwargs": "dict(ortho_init=False)"}, "policy_kwargs 'ortho_init'"),
         ({"env_kwargs": {"alpha": 0.3}}, "env_kwargs 'alpha' is not a task keyword"),
         ({"env_wrapper": [{"riser_gym.wrappers.ActionRepeat": {"repeat": 10, "hold": 1}}]}, "takes repeat and ramp"),
+        (
+            {"env_wrapper": ["riser_gym.wrappers.PreviousAction", {"riser_gym.wrappers.ActionScale": {"scale": 0.5}}]},
+            "PreviousAction before ActionScale",
+        ),
+        (
+            {"env_wrapper": [{"riser_gym.wrappers.ActionScale": {"scale": 0.5}}, "riser_gym.wrappers.ActionRepeat"]},
+            "ActionScale before ActionRepeat",
+        ),
+        (
+            {"env_wrapper": [{"riser_gym.wrappers.ActionScale": {"scale": 1.5}}]},
+            "ActionScale: action_scale must be a finite number in \\(0, 1\\], got 1.5",
+        ),
+        ({"env_wrapper": ["riser_gym.wrappers.PreviousAction"] * 2}, "lists PreviousAction twice"),
         ({"env_kwargs": {"observation_windw": 10}}, "env_kwargs 'observation_windw' is not a task keyword"),
     ],
 )

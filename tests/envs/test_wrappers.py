@@ -178,3 +178,78 @@ def test_an_adapter_pickled_before_the_ramp_existed_loads_holding():
         a, b = old.step(action), current.step(action)
         np.testing.assert_array_equal(a[0], b[0])
         np.testing.assert_array_equal(a[1], b[1])
+
+
+def test_an_action_scale_is_the_task_with_its_limits_and_weights_scaled():
+    """The exact identity behind the scale: an agent whose unit action is s of the limits, on the
+    task, is the unscaled agent on the task with force limits s F and effort and rate weights
+    w s^2 (the same forces, the same cost). Both forms (the single-env wrapper and train.py's
+    stack, which keeps the agent's own action in its previous-action observation) give the same
+    rewards and forces as that task, actions beyond [-1, 1] clipped first."""
+    from agents.factory import make_vec_env
+    from riser_gym.envs.task import TaskConfig
+    from riser_gym.wrappers import ActionScale, PreviousAction
+
+    s, seed, kwargs = 0.3, 3, {"max_episode_steps": 8}
+    base = TaskConfig()
+    scaled_task = {
+        **kwargs,
+        "force_limits": [s * f for f in base.force_limits],
+        "effort_weight": base.effort_weight * s**2,
+        "rate_weight": base.rate_weight * s**2,
+    }
+    reference = gym.make(ENV, **scaled_task)
+    wrapped = PreviousAction(ActionScale(gym.make(ENV, **kwargs), scale=s))
+    stack = make_vec_env(ENV, 1, kwargs, action_scale=s, previous_action=True)
+    stack.seed(seed)
+    obs_r, _ = reference.reset(seed=seed)
+    obs_w, _ = wrapped.reset(seed=seed)
+    obs_s = stack.reset()
+    np.testing.assert_array_equal(obs_w, obs_s[0])
+    rng = np.random.default_rng(4)
+    for _ in range(6):
+        action = rng.uniform(-1.5, 1.5, 3).astype(np.float32)
+        clipped = np.clip(action, -1.0, 1.0)
+        obs_r, reward_r, *_, info_r = reference.step(clipped)
+        obs_w, reward_w, *_, info_w = wrapped.step(action)
+        obs_s, reward_s, _, infos = stack.step(action[None])
+        np.testing.assert_allclose(info_w["force"], s * clipped * np.array(base.force_limits), rtol=1e-6)
+        for info in (info_w, infos[0]):
+            np.testing.assert_allclose(info["force"], info_r["force"], rtol=1e-12)
+        np.testing.assert_allclose(reward_w, reward_r, rtol=1e-12)
+        np.testing.assert_allclose(reward_s[0], reward_r, rtol=1e-6)  # the stack's rewards are float32
+        np.testing.assert_array_equal(obs_w[:12], obs_r)
+        np.testing.assert_array_equal(obs_w[12:], clipped)  # the agent's own action, not the force
+        np.testing.assert_array_equal(obs_w, obs_s[0])
+
+
+@pytest.mark.parametrize("scale", [0, 0.0, -0.5, 1.5, float("nan"), True, "0.5"])
+def test_an_action_scale_outside_0_1_is_refused_by_name(scale):
+    from agents.factory import make_vec_env
+    from riser_gym.wrappers import ActionScale
+
+    with pytest.raises(ValueError, match=r"action_scale must be .*\(0, 1\]"):
+        ActionScale(gym.make(ENV), scale=scale)
+    with pytest.raises(ValueError, match=r"action_scale must be .*\(0, 1\]"):
+        make_vec_env(ENV, 1, action_scale=scale)
+
+
+def test_a_residual_agent_takes_no_action_scale():
+    from agents.factory import make_vec_env
+
+    with pytest.raises(ValueError, match="action_scale must be 1 for a residual agent"):
+        make_vec_env(ENV, 1, residual=True, action_scale=0.5)
+
+
+def test_a_nan_action_is_still_refused_through_the_scale():
+    from agents.factory import make_vec_env
+    from riser_gym.wrappers import ActionScale
+
+    wrapped = ActionScale(gym.make(ENV), scale=0.5)
+    wrapped.reset(seed=0)
+    with pytest.raises(ValueError, match="action must be finite"):
+        wrapped.step(np.array([np.nan, 0.0, 0.0], np.float32))
+    stack = make_vec_env(ENV, 1, action_scale=0.5)
+    stack.reset()
+    with pytest.raises(ValueError, match="action must be finite"):
+        stack.step(np.array([[np.nan, 0.0, 0.0]], np.float32))
