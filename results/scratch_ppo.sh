@@ -11,14 +11,18 @@
 # REPEAT (default 10) and GAMMA (default 0.99) change the decision interval and the discount
 # (the run directory's name then says so); STEPS stays in decisions. RAMP=1 / RAMP=0 ramps each
 # action in over its interval (--action-ramp) / holds it, whatever the recipe says (the name
-# then says ramp / hold).
-# Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] [RAMP=0|1] bash results/scratch_ppo.sh <env id> <seed> [<seed> ...]
+# then says ramp / hold). SCALE=s bounds the agent's force to s of the limits (--action-scale;
+# name: _scale<s>), HISTORY=h stacks the last h observations (--history; name: _history<h>).
+# Usage: [STEPS=n] [REPEAT=k] [GAMMA=g] [RAMP=0|1] [SCALE=s] [HISTORY=h] bash results/scratch_ppo.sh <env id> <seed> ...
 set -euo pipefail
 env="$1"; shift
 repeat="${REPEAT:-10}"; gamma="${GAMMA:-0.99}"
 variant=""
 [ "$repeat" = 10 ] || variant="${variant}_repeat${repeat}"
 [ "$gamma" = 0.99 ] || variant="${variant}_gamma${gamma}"
+scale="${SCALE:-1}"; history="${HISTORY:-1}"
+[ "$scale" = 1 ] || variant="${variant}_scale${scale}"
+[ "$history" = 1 ] || variant="${variant}_history${history}"
 ramp=()
 case "${RAMP:-}" in
   1) ramp=(--action-ramp); variant="${variant}_ramp" ;;
@@ -33,6 +37,7 @@ for seed in "$@"; do
   else
     python train.py --algo ppo --no-residual --env "$env" --recipe --timesteps "${STEPS:-200000}" \
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 50000 --seed "$seed" \
-      --action-repeat "$repeat" --hp gamma="$gamma" "${ramp[@]}" --out "$out" --no-progress
+      --action-repeat "$repeat" --hp gamma="$gamma" "${ramp[@]}" --action-scale "$scale" --history "$history" \
+      --out "$out" --no-progress
   fi
 done
