@@ -47,6 +47,16 @@ class PPOConfig:
 
 
 @dataclass(frozen=True)
+class PPOLSTMConfig(PPOConfig):
+    """sb3-contrib's RecurrentPPO (``MlpLstmPolicy``): PPO with an LSTM before the actor's (and
+    the critic's) MLP, for the task's partial observation (boundary sensing only)."""
+
+    lstm_hidden_size: int = 64
+    n_lstm_layers: int = 1
+    shared_lstm: bool = False  # each of actor and critic has its own LSTM (enable_critic_lstm)
+
+
+@dataclass(frozen=True)
 class SACConfig:
     learning_rate: float = 3e-4
     buffer_size: int = 200_000
@@ -83,12 +93,12 @@ class TD3Config:
     net_arch: tuple[int, ...] = (64, 64)
 
 
-ALGORITHMS = {"ppo": PPOConfig, "sac": SACConfig, "td3": TD3Config}
+ALGORITHMS = {"ppo": PPOConfig, "ppo_lstm": PPOLSTMConfig, "sac": SACConfig, "td3": TD3Config}
 
 #: Default residual size ``alpha`` (a fraction of the force limits) per algorithm, chosen by the
 #: short search reported in results/README.md: PPO with gSDE improves steadily at 0.5, SAC's white
 #: exploration noise at 0.5 costs too much rate penalty and destabilised it, so it keeps 0.2.
-RESIDUAL_ALPHA = {"ppo": 0.5, "sac": 0.2, "td3": 0.2}
+RESIDUAL_ALPHA = {"ppo": 0.5, "ppo_lstm": 0.5, "sac": 0.2, "td3": 0.2}
 
 #: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
 TASK_OVERRIDES: dict[str, dict[str, dict]] = {
@@ -184,6 +194,8 @@ _RANGES = {
     "target_policy_noise": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
     "target_noise_clip": (lambda v: _finite(v) and v >= 0, "a finite number >= 0"),
     "policy_delay": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "lstm_hidden_size": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "n_lstm_layers": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
 }
 _RANGES_BY_ALGO = {"sac": {"ent_coef": (_sac_ent_coef, "'auto', 'auto_<initial value > 0>' or a number >= 0")}}
 

@@ -67,8 +67,9 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
     sum_ms = np.zeros(n)
     previous_force = np.full((n, 3), np.nan)
     trace_t, trace_top, trace_force = [], [], []
+    state = None  # a recurrent policy's memory (None for the others)
     while active.any():
-        actions, _ = policy.predict(obs, episode_start=episode_start, deterministic=True)
+        actions, state = policy.predict(obs, state=state, episode_start=episode_start, deterministic=True)
         obs, rewards, dones, infos = venv.step(actions)
         for i in np.flatnonzero(active):
             info = infos[i]

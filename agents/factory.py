@@ -19,6 +19,7 @@ __all__ = [
     "ALGORITHM_CLASSES",
     "ActionRepeatPolicy",
     "ActionScaleVecEnv",
+    "algorithm_class",
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
@@ -31,6 +32,25 @@ __all__ = [
 ]
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
+#: Algorithms of sb3-contrib, imported when first used: ``{name: (module, class)}``.
+CONTRIB_ALGORITHMS = {"ppo_lstm": ("sb3_contrib", "RecurrentPPO")}
+
+
+def algorithm_class(algo: str):
+    """The SB3 (or sb3-contrib) class of ``algo``."""
+    if algo in ALGORITHM_CLASSES:
+        return ALGORITHM_CLASSES[algo]
+    if algo in CONTRIB_ALGORITHMS:
+        import importlib
+
+        module, name = CONTRIB_ALGORITHMS[algo]
+        try:
+            return getattr(importlib.import_module(module), name)
+        except ImportError as error:
+            raise ImportError(f"algo {algo!r} needs sb3-contrib: pip install sb3-contrib") from error
+    raise ValueError(f"algo must be one of {sorted([*ALGORITHM_CLASSES, *CONTRIB_ALGORITHMS])}, got {algo!r}")
+
+
 #: The model-based baselines by name (the one name table, :data:`baselines.residual.BASE_LAWS`).
 POLICY_NAMES = {name: base_law_class(name) for name in BASE_LAWS}
 
@@ -221,7 +241,9 @@ class ActionRepeatPolicy:
     """A policy trained with ``action_repeat = k``, run on the plain 0.1 s task: it decides at
     an episode's start and every ``k`` steps after, and holds its action in between (or, with
     ``ramp``, ramps it in from its previous decision's, zero at an episode's start), exactly as
-    the training adapter did (SB3's ``predict`` protocol, per env of a batch)."""
+    the training adapter did (SB3's ``predict`` protocol, per env of a batch). A recurrent
+    model's memory (RecurrentPPO's ``(h, c)``, each ``(layers, envs, size)``) advances at an
+    env's decisions only, as in training."""
 
     def __init__(self, model, repeat: int, ramp: bool = False) -> None:
         check_integer("action_repeat", repeat, 1)
@@ -241,7 +263,10 @@ class ActionRepeatPolicy:
             starts = np.asarray(episode_start, dtype=bool).reshape(-1)
             due |= starts
         if self._actions is None or due.any():
-            actions, state = self.model.predict(observation, state, episode_start, deterministic)
+            actions, decided = self.model.predict(observation, state, episode_start, deterministic)
+            if state is not None and decided is not None and not due.all():  # the others keep theirs
+                decided = tuple(np.where(due[None, :, None], new, old) for new, old in zip(decided, state, strict=True))
+            state = decided
             actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
             if self._actions is None:
                 self._actions, self._start = actions.copy(), np.zeros_like(actions)
@@ -264,7 +289,7 @@ def zero_init_action_head(model) -> None:
     so learning starts at once (residual policy learning, Silver et al. 2018)."""
     import torch
 
-    if isinstance(model, PPO):
+    if hasattr(model.policy, "action_net"):  # PPO and RecurrentPPO
         head = model.policy.action_net
     else:  # SAC: Linear (or Sequential(Linear, Hardtanh) with gSDE); TD3: Sequential(..., Linear, Tanh)
         head = model.actor.mu
@@ -295,12 +320,22 @@ def make_model(
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):
         policy_kwargs["squash_output"] = True
+    policy = "MlpPolicy"
+    if algo == "ppo_lstm":
+        policy = "MlpLstmPolicy"
+        shared = hp.pop("shared_lstm")
+        policy_kwargs.update(
+            lstm_hidden_size=hp.pop("lstm_hidden_size"),
+            n_lstm_layers=hp.pop("n_lstm_layers"),
+            shared_lstm=shared,
+            enable_critic_lstm=not shared,
+        )
     if algo == "td3":
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
-    model = ALGORITHM_CLASSES[algo](
-        "MlpPolicy",
+    model = algorithm_class(algo)(
+        policy,
         venv,
         policy_kwargs=policy_kwargs,
         seed=seed,
@@ -376,7 +411,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
     merged_kwargs = dict(config.get("env_kwargs") or {})
     merged_kwargs.update(env_kwargs or {})
     venv = make_vec_env(env_id, n_envs, merged_kwargs, normalize_stats=stats, **agent_stack(config))
-    model = ALGORITHM_CLASSES[config["algo"]].load(model_path, device="cpu")
+    model = algorithm_class(config["algo"]).load(model_path, device="cpu")
     repeat = int(config.get("action_repeat", 1))
     ramp = bool(config.get("action_ramp", False))
     return (ActionRepeatPolicy(model, repeat, ramp) if repeat > 1 else model), venv

@@ -33,7 +33,7 @@ __all__ = ["RECIPE_DIR", "Recipe", "load_recipe", "recipe_key", "recipe_path"]
 RECIPE_DIR = Path(__file__).with_name("hyperparams")
 #: The entry keys that are not model keyword arguments (rl-zoo3 takes them out too).
 _SETTINGS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper", "frame_stack", "env_kwargs")
-_POLICY_KWARGS = ("log_std_init", "squash_output", "net_arch")
+_POLICY_KWARGS = ("log_std_init", "squash_output", "net_arch", "lstm_hidden_size", "n_lstm_layers", "shared_lstm")
 _RESIDUAL_KWARGS = ("alpha", "base", "smoothing")
 
 
@@ -136,8 +136,9 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
         raise ValueError(f"{path} has no entry for {key} (and no default entry)")
     entry = dict(entries[name])
     source = f"{path.name}: {name}"
-    if entry.get("policy", "MlpPolicy") != "MlpPolicy":
-        raise ValueError(f"{source}: policy must be MlpPolicy, got {entry['policy']!r}")
+    policy = "MlpLstmPolicy" if algo == "ppo_lstm" else "MlpPolicy"
+    if entry.get("policy", policy) != policy:
+        raise ValueError(f"{source}: policy must be {policy}, got {entry['policy']!r}")
     recipe = Recipe()
     recipe.source = source
     if "n_envs" in entry:

@@ -414,9 +414,9 @@ def _restore(config: dict, run_dir: Path, checkpoint, venv):
 
     from agents.callbacks import set_random_state
     from agents.checkpoints import set_env_state
-    from agents.factory import ALGORITHM_CLASSES
+    from agents.factory import algorithm_class
 
-    model = ALGORITHM_CLASSES[config["algo"]].load(
+    model = algorithm_class(config["algo"]).load(
         checkpoint.part("model.zip"), env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"), force_reset=False
     )
     if checkpoint.has("replay_buffer.pkl"):

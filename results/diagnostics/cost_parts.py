@@ -25,9 +25,9 @@ def cost_parts(policy, venv, seed: int) -> dict[str, float]:
     venv.seed(seed)
     obs = venv.reset()
     totals = {key: np.zeros(n) for key in COST_KEYS}
-    active, start = np.ones(n, dtype=bool), np.ones(n, dtype=bool)
+    active, start, state = np.ones(n, dtype=bool), np.ones(n, dtype=bool), None
     while active.any():
-        actions, _ = policy.predict(obs, episode_start=start, deterministic=True)
+        actions, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
         obs, _, dones, infos = venv.step(actions)
         for e in np.flatnonzero(active):
             for key in COST_KEYS:

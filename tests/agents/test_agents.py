@@ -10,7 +10,7 @@ import pytest
 
 from agents.checkpoints import find_checkpoints
 from agents.cli import evaluate, train
-from agents.factory import ALGORITHM_CLASSES, POLICY_NAMES, make_vec_env
+from agents.factory import ALGORITHM_CLASSES, POLICY_NAMES, algorithm_class, make_vec_env
 from agents.residual import ResidualVecEnv
 
 ENV = "RiserVessel3D-v1"
@@ -115,7 +115,7 @@ def test_train_offers_every_baseline_as_a_residual_base():
     assert sorted(train.BASE_NAMES) == sorted(POLICY_NAMES)
 
 
-@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+@pytest.mark.parametrize("algo", ["ppo", "ppo_lstm", "sac", "td3"])
 def test_untrained_residual_agent_starts_exactly_at_the_adaptive_law(algo):
     """The zero-initialised action head makes the untrained agent's deterministic residual 0."""
     from agents.config import default_hyperparameters
@@ -177,6 +177,7 @@ def test_residual_smoothing_low_passes_the_correction_and_resets():
 def _train(tmp_path, algo: str, *extra: str):
     hp = {
         "ppo": ["n_steps=64", "batch_size=64", "n_epochs=2"],
+        "ppo_lstm": ["n_steps=64", "batch_size=64", "n_epochs=2", "lstm_hidden_size=16"],
         "sac": ["learning_starts=64", "batch_size=64"],
         "td3": ["learning_starts=64", "batch_size=64"],
     }[algo]
@@ -207,7 +208,7 @@ def _train(tmp_path, algo: str, *extra: str):
     return out
 
 
-@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+@pytest.mark.parametrize("algo", ["ppo", "ppo_lstm", "sac", "td3"])
 def test_training_saves_and_reloads(tmp_path, algo):
     out = _train(tmp_path, algo)
     config = json.loads((out / "config.json").read_text())
@@ -217,7 +218,7 @@ def test_training_saves_and_reloads(tmp_path, algo):
     assert list((out / "tb").iterdir())  # TensorBoard events
     evaluations = json.loads((out / "evaluations.json").read_text())
     assert [e["timesteps"] for e in evaluations][0] >= 128
-    model = ALGORITHM_CLASSES[algo].load(out / "final_model.zip", device="cpu")
+    model = algorithm_class(algo).load(out / "final_model.zip", device="cpu")
     assert model.num_timesteps >= 256
     venv = make_vec_env(ENV, 2, SHORT, residual=True)
     actions, _ = model.predict(venv.reset(), deterministic=True)
@@ -402,6 +403,32 @@ def test_a_scaled_agent_is_evaluated_scaled(tmp_path):
     evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "unscaled")])
     unscaled = json.loads((tmp_path / "unscaled" / "summary.json").read_text())["policies"]
     assert unscaled["ppo/final_model"]["score"]["mean"] != pytest.approx(last["score"], rel=1e-6)
+
+
+def test_a_recurrent_agent_keeps_its_memory_across_the_evaluation(tmp_path):
+    """--algo ppo_lstm (sb3-contrib's RecurrentPPO) with 1 s ramped decisions: evaluate.py scores
+    it as the periodic evaluation did (its LSTM state carried from step to step), and scoring it
+    with its memory wiped at every decision gives another score (so the memory matters)."""
+    out = _train(tmp_path, "ppo_lstm", "--no-residual", "--action-repeat", "4", "--action-ramp")
+    config = json.loads((out / "config.json").read_text())
+    last = json.loads((out / "evaluations.json").read_text())[-1]
+    common = ["--episodes", "2", "--seed", str(config["eval_seed"]), "--env-kwargs", json.dumps(SHORT), "--no-plots"]
+    evaluate.main(["--policies", str(out / "final_model.zip"), *common, "--out", str(tmp_path / "eval")])
+    summary = json.loads((tmp_path / "eval" / "summary.json").read_text())["policies"]
+    assert summary["ppo_lstm/final_model"]["score"]["mean"] == pytest.approx(last["score"], rel=1e-6)
+    from agents.evaluation import run_episodes
+    from agents.factory import load_policy
+
+    policy, venv = load_policy(str(out / "final_model.zip"), ENV, 2, SHORT)
+    model = policy.model
+
+    class Forgetful:  # the same model, its memory reset at every call
+        def predict(self, obs, state=None, episode_start=None, deterministic=True):
+            return model.predict(obs, None, np.ones(len(obs), dtype=bool), deterministic)
+
+    policy.model = Forgetful()
+    metrics, _ = run_episodes(policy, venv, config["eval_seed"])
+    assert np.mean(metrics["score"]) != pytest.approx(last["score"], rel=1e-6)
 
 
 def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):

@@ -53,6 +53,7 @@ def test_gymnasium_vector_wrappers_on_the_native_env():
     [
         ("ppo", "RiserVessel3D-v1", ["n_envs:2", "n_steps:128", "batch_size:64", "n_epochs:1"]),
         ("sac", "RiserVessel3DRandomResidual-v1", ["n_envs:1", "learning_starts:50", "batch_size:32"]),
+        ("ppo_lstm", "RiserVessel3DRandom-v1", ["n_envs:2", "n_steps:64", "batch_size:64", "n_epochs:1"]),
     ],
 )
 def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, overrides):
@@ -63,8 +64,6 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     import sys
     from pathlib import Path
 
-    import stable_baselines3
-
     conf = Path(__file__).resolve().parents[2] / "agents" / "hyperparams" / f"{algo}.yml"
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id, "--gym-packages", "riser_gym"]
     command += ["--conf-file", str(conf), "-n", "256", "--eval-freq", "-1", "-f", str(tmp_path), "--seed", "0"]
@@ -72,7 +71,9 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     run = tmp_path / algo / f"{env_id}_1"
-    model = getattr(stable_baselines3, algo.upper()).load(run / f"{env_id}.zip", device="cpu")
+    from agents.factory import algorithm_class
+
+    model = algorithm_class(algo).load(run / f"{env_id}.zip", device="cpu")
     env = gym.make(env_id)
     obs, _ = env.reset(seed=0)
     action, _ = model.predict(obs, deterministic=True)

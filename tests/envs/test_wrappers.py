@@ -253,3 +253,32 @@ def test_a_nan_action_is_still_refused_through_the_scale():
     stack.reset()
     with pytest.raises(ValueError, match="action must be finite"):
         stack.step(np.array([[np.nan, 0.0, 0.0]], np.float32))
+
+
+class _CountingRecurrentModel:
+    """A 'recurrent model' whose memory counts its decisions per env (RecurrentPPO's layout:
+    ``(h, c)``, each ``(layers, envs, size)``) and whose action is that count / 100."""
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        n = len(obs)
+        h = np.zeros((1, n, 1)) if state is None else state[0].copy()
+        h[0, np.asarray(episode_start, dtype=bool)] = 0.0
+        h += 1.0
+        return np.repeat(h[0] / 100.0, 3, axis=1).astype(np.float32), (h, h.copy())
+
+
+def test_action_repeat_policy_advances_a_recurrent_memory_at_decisions_only():
+    """With the batch out of step (one env's episode restarts between the others' decisions), the
+    others' memory must not advance at that env's decision: a recurrent agent's memory steps once
+    per decision, as in training."""
+    from agents.factory import ActionRepeatPolicy
+
+    policy, state = ActionRepeatPolicy(_CountingRecurrentModel(), 4), None
+    obs = np.zeros((2, 12), np.float32)
+    # decisions every 4 periods; env 0 restarts at period 6 (its count starts again, its next
+    # decision is at 10), env 1 decides at 0, 4, 8 only
+    expected = {0: [1, 1, 1, 1, 2, 2, 1, 1, 1, 1, 2, 2], 1: [1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3]}
+    for period in range(12):
+        starts = np.array([period in (0, 6), period == 0])
+        action, state = policy.predict(obs, state, starts)
+        np.testing.assert_allclose(action[:, 0], [expected[0][period] / 100, expected[1][period] / 100], rtol=1e-6)
