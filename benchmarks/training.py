@@ -80,10 +80,11 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> 
             "action_scale": recipe.get("action_scale", 1.0),
         }
         venv = TimedVecEnv(make_vec_env(ENV, n_envs, action_repeat=repeat, gamma=hp["gamma"], **stack))
-    if algo != "ppo":
+    on_policy = algo in ("ppo", "ppo_lstm")
+    if not on_policy:
         hp["learning_starts"] = min(hp.get("learning_starts", 0), 1000)
     model = make_model(algo, venv, hp, seed=0, tensorboard_log=None, zero_init=zero_init)
-    warm_up = n_envs * hp.get("n_steps", 256) if algo == "ppo" else 2000
+    warm_up = n_envs * hp.get("n_steps", 256) if on_policy else 2000
     model.learn(total_timesteps=warm_up)  # compile, allocate
     venv.seconds = 0.0
     agent_steps = max(1, steps // repeat)
@@ -97,12 +98,12 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=65536, help="env steps per measurement (default: 65536)")
     parser.add_argument("--n-envs", type=int, nargs="+", default=[8, 64], help="batch sizes (default: 8 64)")
-    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "sac", "td3"])
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "ppo_lstm", "sac", "td3"])
     parser.add_argument(
         "--recipe", action="store_true", help="train with each algorithm's from-scratch recipe (its own n_envs)"
     )
     args = parser.parse_args(argv)
-    print(f"{'algo':>5} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}")
+    print(f"{'algo':>8} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}")
     for algo in args.algos:
         recipe = None
         if args.recipe:
@@ -110,13 +111,14 @@ def main(argv=None) -> None:
 
             recipe = load_recipe(algo, ENV, residual=False)
         for n in [recipe["n_envs"]] if recipe else args.n_envs:
-            steps = args.steps if algo == "ppo" else max(2000, args.steps // 8)  # off-policy is ~10x slower
-            if recipe and algo != "ppo":
+            on_policy = algo in ("ppo", "ppo_lstm")
+            steps = args.steps if on_policy else max(2000, args.steps // 8)  # off-policy is ~10x slower
+            if recipe and not on_policy:
                 steps *= recipe.get("action_repeat", 1)  # as many gradient steps as without repeat
             result = training(algo, n, steps, recipe)
             alone = env_alone(n, steps)
             print(
-                f"{algo:>5} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
+                f"{algo:>8} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
                 f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}",
                 flush=True,
             )
