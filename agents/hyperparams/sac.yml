@@ -1,26 +1,30 @@
 # SAC training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
-# n_timesteps counts agent steps: 30000 decisions of 1 s are 300k env steps. The from-scratch
-# recipe works on the nominal task (no held-out episode diverged) and NOT on the random one. How the from-scratch
-# recipe was found (each of its changes measured): results/README.md, "Why SAC and TD3 fail here".
+# n_timesteps counts agent steps: 100000 decisions of 1 s are 1M env steps. How the from-scratch
+# recipe was found (each of its changes measured): results/README.md, "SAC and TD3 from scratch".
 # The residual entries are agents/config.py's defaults, not a working recipe: residual SAC does
 # not beat the adaptive law.
 
 # From scratch: the parts of the PPO recipe that apply (1 s decisions, reward normalisation,
-# quiet gSDE exploration resampled every 4 decisions), and three fixes for SAC, each measured:
+# quiet gSDE exploration resampled every 4 decisions), and four fixes for SAC, each measured:
 # no uniform-random warm-up (learning_starts 0: SB3's warm-up episodes score ~21 000, 90x zero
 # control), the entropy coefficient starting at 0.01 instead of SB3's 1 (the entropy bonus
-# outweighed the task's normalised cost), and the previous action observed (the rate cost
-# depends on it). The 1 s decisions are held, not ramped as PPO's: trained ramped, SAC crashed in its
-# first evaluations on both tasks (results/README.md).
+# outweighed the task's normalised cost), the previous action observed (the rate cost depends
+# on it), and the force bounded to 15 % of the limits (ActionScale 0.15; the good policies stay
+# within 0.2-0.3 of them, and without the bound SAC's early critic-driven actions at the bounds
+# crashed the riser on the random task; 0.15 was chosen against 0.1 and 0.25 on validation seeds).
+# The 1 s decisions are held, not ramped as PPO's: trained ramped, SAC crashed in its first
+# evaluations on both tasks (results/README.md).
 RiserVessel3D-v1: &scratch
   n_envs: 8
-  n_timesteps: 30000
+  n_timesteps: 100000
   policy: MlpPolicy
   normalize: "{'norm_obs': False, 'norm_reward': True}"
   env_wrapper:
     - riser_gym.wrappers.ActionRepeat:
         repeat: 10
+    - riser_gym.wrappers.ActionScale:
+        scale: 0.15
     - riser_gym.wrappers.PreviousAction
   learning_rate: 3.0e-4
   buffer_size: 200000
@@ -36,9 +40,9 @@ RiserVessel3D-v1: &scratch
   sde_sample_freq: 4
   policy_kwargs: "dict(log_std_init=-3.0, net_arch=[64, 64])"
 
+# Randomised plants: the same (observation normalisation made it worse: results/README.md).
 RiserVessel3DRandom-v1:
   <<: *scratch
-  normalize: "{'norm_obs': True, 'norm_reward': True}"
 
 # Residual on the adaptive law: alpha 0.2 (at 0.5 SAC's white exploration noise costs too much
 # rate penalty), agents/config.py's defaults, 300k env steps.

@@ -54,6 +54,7 @@ def test_gymnasium_vector_wrappers_on_the_native_env():
         ("ppo", "RiserVessel3D-v1", ["n_envs:2", "n_steps:128", "batch_size:64", "n_epochs:1"]),
         ("sac", "RiserVessel3DRandomResidual-v1", ["n_envs:1", "learning_starts:50", "batch_size:32"]),
         ("ppo_lstm", "RiserVessel3DRandom-v1", ["n_envs:2", "n_steps:64", "batch_size:64", "n_epochs:1"]),
+        ("sac", "RiserVessel3DRandom-v1", ["n_envs:1", "batch_size:32"]),  # ActionRepeat, ActionScale, PreviousAction
     ],
 )
 def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, overrides):
@@ -75,6 +76,10 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
 
     model = algorithm_class(algo).load(run / f"{env_id}.zip", device="cpu")
     env = gym.make(env_id)
+    if model.observation_space.shape[0] == env.observation_space.shape[0] + 3:  # SAC's: its previous action too
+        from riser_gym.wrappers import PreviousAction
+
+        env = PreviousAction(env)
     obs, _ = env.reset(seed=0)
     action, _ = model.predict(obs, deterministic=True)
     assert action.shape == (3,) and np.all(np.abs(action) <= 1)
