@@ -2,10 +2,12 @@
 # SAC or TD3 from scratch with the recipes of agents/hyperparams/<algo>.yml (train.py --recipe).
 # SAC's: 1 s decisions (action repeat 10), reward normalisation while training, quiet gSDE
 # exploration, no uniform-random warm-up, the entropy coefficient starting at 0.01, the previous
-# action observed (results/README.md, "Why SAC and TD3 fail here"). TD3's is the best measured
-# so far and still crashes. 8 envs; STEPS decisions per run (default: the recipe's 30000 = 300k
-# env steps; about 3 min per SAC run on this machine). Resumable: a run directory that exists is
-# continued to its own budget.
+# action observed, the force bounded to 15 % of the limits (results/README.md, "SAC and TD3 from
+# scratch"). TD3's has SAC's fixes and bound and is the best measured, not a working recipe.
+# 8 envs; STEPS decisions per run (default: the recipe's 100000 = 1M env steps; 4-6 min per run on
+# this machine), a validation score every 5000 decisions. Resumable: a run directory that exists
+# is continued to its own budget. (The runs before the bound, models/*_sac_scratch_unbounded_s*,
+# had 30000 decisions and a validation score every 3000.)
 # Usage: [STEPS=n] bash results/scratch_offpolicy.sh <sac|td3> <env id> <seed> [<seed> ...]
 set -euo pipefail
 algo="$1"; env="$2"; shift 2
@@ -18,6 +20,6 @@ for seed in "$@"; do
     python train.py --resume "$out" --no-progress
   else
     python train.py --algo "$algo" --no-residual --env "$env" --recipe "${budget[@]}" \
-      --eval-freq 3000 --eval-episodes 4 --checkpoint-freq 5000 --seed "$seed" --out "$out" --no-progress
+      --eval-freq 5000 --eval-episodes 4 --checkpoint-freq 10000 --seed "$seed" --out "$out" --no-progress
   fi
 done

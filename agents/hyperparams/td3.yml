@@ -1,18 +1,24 @@
 # TD3 training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
-# NOT a working recipe: TD3 from scratch crashes from its first evaluation with these settings
-# (results/README.md, "SAC and TD3 from scratch"). 30000 decisions of 1 s are 300k env steps.
+# NOT a working recipe: the best settings measured for TD3 from scratch, which does not beat zero
+# control (results/README.md, "SAC and TD3 from scratch"). SAC's recipe's fixes that apply (no
+# uniform-random warm-up, the previous action observed, learning rate 3e-4, the force bounded to
+# 15 % of the limits); without them TD3 crashed from its first evaluation.
+# 100000 decisions of 1 s are 1M env steps.
 RiserVessel3D-v1: &scratch
   n_envs: 8
-  n_timesteps: 30000
+  n_timesteps: 100000
   policy: MlpPolicy
   normalize: "{'norm_obs': False, 'norm_reward': True}"
   env_wrapper:
     - riser_gym.wrappers.ActionRepeat:
         repeat: 10
-  learning_rate: 1.0e-3
+    - riser_gym.wrappers.ActionScale:
+        scale: 0.15
+    - riser_gym.wrappers.PreviousAction
+  learning_rate: 3.0e-4
   buffer_size: 200000
-  learning_starts: 1000
+  learning_starts: 0
   batch_size: 256
   tau: 0.005
   gamma: 0.99
@@ -27,7 +33,6 @@ RiserVessel3D-v1: &scratch
 
 RiserVessel3DRandom-v1:
   <<: *scratch
-  normalize: "{'norm_obs': True, 'norm_reward': True}"
 
 # Residual on the adaptive law: agents/config.py's TD3 defaults, alpha 0.2, 300k env steps.
 RiserVessel3DResidual-v1: &residual
