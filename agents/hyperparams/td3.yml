@@ -1,10 +1,10 @@
 # TD3 training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
-# NOT a working recipe: the best settings measured for TD3 from scratch, which does not beat zero
-# control (results/README.md, "SAC and TD3 from scratch"). SAC's recipe's fixes that apply (no
-# uniform-random warm-up, the previous action observed, learning rate 3e-4, the force bounded to
-# 15 % of the limits); without them TD3 crashed from its first evaluation.
-# 100000 decisions of 1 s are 1M env steps.
+# From scratch: 1 s decisions, reward normalisation, Gaussian exploration std 0.05, and the
+# force bounded to 15 % of the limits (ActionScale 0.15, SAC's bound): without the bound TD3
+# crashed from its first evaluation (results/README.md, "SAC and TD3 from scratch"). SAC's other
+# fixes (no warm-up, the previous action observed, learning rate 3e-4) made TD3 worse with the
+# bound (validation 94.8 against 48.2, seed 0). 100000 decisions of 1 s are 1M env steps.
 RiserVessel3D-v1: &scratch
   n_envs: 8
   n_timesteps: 100000
@@ -15,10 +15,9 @@ RiserVessel3D-v1: &scratch
         repeat: 10
     - riser_gym.wrappers.ActionScale:
         scale: 0.15
-    - riser_gym.wrappers.PreviousAction
-  learning_rate: 3.0e-4
+  learning_rate: 1.0e-3
   buffer_size: 200000
-  learning_starts: 0
+  learning_starts: 1000
   batch_size: 256
   tau: 0.005
   gamma: 0.99
