@@ -14,13 +14,16 @@ for task in RiserVessel3D RiserVessel3DRandom; do
 done
 python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version
 # learning curves (validation seeds 10000+): PPO from scratch (the recipe, actions ramped; and
-# the held recipe before it, 5 seeds), residual PPO with the recipe (3 seeds per task), SAC from
-# scratch (3 seeds nominal, 1 random)
+# the held recipe before it, 5 seeds), residual PPO with the recipe (1M, 3 seeds per task; 2M, 5
+# seeds; 2M on the tuned PD), SAC and TD3 from scratch (the recipes with the force bound, 3 seeds
+# per task; SAC before the bound: 3 seeds nominal, 1 random), recurrent PPO
 for task in RiserVessel3D RiserVessel3DRandom; do
-  python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch results/models/"$task"-v1_ppo_scratch_s*
-  python results/learning_curves.py results/curves/"$task"-v1_ppo_scratch_hold results/models/"$task"-v1_ppo_scratch_hold_s*
-  python results/learning_curves.py results/curves/"$task"-v1_ppo_residual_recipe results/models/"$task"-v1_ppo_residual_recipe_1M_s*
-  python results/learning_curves.py results/curves/"$task"-v1_sac_scratch results/models/"$task"-v1_sac_scratch_s*
+  for agent in ppo_scratch ppo_scratch_hold ppo_residual_recipe_1M ppo_residual_recipe_2M ppo_residual_recipe_2M_on_pd \
+      sac_scratch sac_scratch_unbounded td3_scratch ppo_lstm_scratch; do
+    runs=(results/models/"$task"-v1_"$agent"_s*)
+    [ -e "${runs[0]}" ] || continue  # not trained on this task
+    python results/learning_curves.py results/curves/"$task"-v1_"$agent" "${runs[@]}"
+  done
 done
 # the gradient-trained policies' training curves (python -m agents.apg; 3 seeds per task; the
 # residual on PD with 20 s windows, random task, 3 seeds; the residual with rate penalty 50,

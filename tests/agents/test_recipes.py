@@ -51,7 +51,7 @@ def _config(path: Path) -> dict:
 
 def _settings(config: dict) -> dict:
     keys = ("n_envs", "timesteps", "normalize", "normalize_reward", "action_repeat", "history", "hyperparameters")
-    keys += tuple(key for key in ("previous_action", "action_ramp") if key in config)
+    keys += tuple(key for key in ("previous_action", "action_ramp", "action_scale") if key in config)
     out = {key: config[key] for key in keys}
     if config["residual"]:
         out.update(alpha=config["alpha"], base=config["base"])
@@ -60,7 +60,7 @@ def _settings(config: dict) -> dict:
 
 @pytest.mark.parametrize(
     "pattern",
-    ["*_ppo_scratch_s*", "*_ppo_residual_recipe_1M_s*"],
+    ["*_ppo_scratch_s*", "*_ppo_residual_recipe_1M_s*", "*_sac_scratch_s*"],
 )
 def test_the_committed_models_were_trained_with_the_shipped_recipe(pattern):
     runs = sorted((ROOT / "results" / "models").glob(pattern))
