@@ -21,7 +21,7 @@ adapter's ``action_ramp``.
 units (a policy trained with it is a policy of the plain task whose force never exceeds
 ``scale`` of the limits). The good policies here stay within 0.2-0.3 of the transverse limits,
 while an off-policy agent's early, critic-driven actions go to the bounds and crash the riser
-(results/README.md, "SAC and TD3 with a bounded force"). The form of ``train.py --action-scale``
+(results/README.md, "The force bound"). The form of ``train.py --action-scale``
 (``agents.factory.ActionScaleVecEnv``) for any library; with :class:`ActionRepeat` and
 :class:`PreviousAction`, it goes between them (the agent observes its own, unscaled action).
 """
