@@ -60,7 +60,7 @@ def _settings(config: dict) -> dict:
 
 @pytest.mark.parametrize(
     "pattern",
-    ["*_ppo_scratch_s*", "*_ppo_residual_recipe_1M_s*", "*_sac_scratch_s*"],
+    ["*_ppo_scratch_s*", "*_ppo_residual_recipe_1M_s*", "*_sac_scratch_s*", "*_td3_scratch_s*"],
 )
 def test_the_committed_models_were_trained_with_the_shipped_recipe(pattern):
     runs = sorted((ROOT / "results" / "models").glob(pattern))
