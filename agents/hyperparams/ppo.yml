@@ -43,7 +43,8 @@ RiserVessel3DRandom-v1: &random
   ent_coef: 0.001
 
 # Residual on the adaptive law (no action repeat: the law acts every 0.1 s period), 1M env steps:
-# -11.9% +- 6.3% vs the law (3 seeds). The bar (-30%) is not met: results/README.md.
+# -11.9% +- 6.3% vs the law (3 seeds); at 2M (STEPS=2000000 bash results/residual_ppo.sh)
+# -14.0% +- 4.7% (5 seeds). The bar (-30%) is not met here: results/README.md.
 RiserVessel3DResidual-v1:
   <<: *scratch
   n_timesteps: 1000000
@@ -52,7 +53,8 @@ RiserVessel3DResidual-v1:
     alpha: 0.5
     base: adaptive
 
-# Residual on the adaptive law, randomised plants: -25.2% (1 seed).
+# Residual on the adaptive law, randomised plants: -29.6% +- 15.1% at 1M (3 seeds), -39.4% +- 4.7%
+# at 2M (5 seeds).
 RiserVessel3DRandomResidual-v1:
   <<: *random
   n_timesteps: 1000000
