@@ -16,6 +16,7 @@ from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
 from agents import checkpoints
 from agents.checkpoints import env_state
+from agents.config import OFF_POLICY
 from agents.evaluation import run_episodes
 from agents.factory import POLICY_NAMES, ActionRepeatPolicy, agent_stack, make_vec_env
 
@@ -102,7 +103,7 @@ class RunCallback(BaseCallback):
             "random.pkl": lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
             "evaluations.json": lambda path: path.write_text(json.dumps(self.history, indent=1)),
         }
-        if self.config["algo"] in ("sac", "td3"):
+        if self.config["algo"] in OFF_POLICY:
             parts["replay_buffer.pkl"] = model.save_replay_buffer
         written = checkpoints.write_checkpoint(self.run_dir / "checkpoints", self.num_timesteps, parts)
         self.last_checkpoint = written.steps

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 __all__ = [
     "ALGORITHMS",
+    "OFF_POLICY",
+    "POLICIES",
     "RESIDUAL_ALPHA",
     "TASK_OVERRIDES",
     "check_hyperparameters",
@@ -94,6 +96,10 @@ class TD3Config:
 
 
 ALGORITHMS = {"ppo": PPOConfig, "ppo_lstm": PPOLSTMConfig, "sac": SACConfig, "td3": TD3Config}
+#: The algorithms with a replay buffer (the others learn from rollouts of the current policy).
+OFF_POLICY = ("sac", "td3")
+#: The SB3 policy of each algorithm (rl-zoo3's ``policy`` key of a recipe entry).
+POLICIES = {"ppo": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy", "sac": "MlpPolicy", "td3": "MlpPolicy"}
 
 #: Default residual size ``alpha`` (a fraction of the force limits) per algorithm, chosen by the
 #: short search reported in results/README.md: PPO with gSDE improves steadily at 0.5, SAC's white

@@ -10,7 +10,7 @@ from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStack, VecMonitor, VecNormalize
 
-from agents.config import ALGORITHMS
+from agents.config import ALGORITHMS, POLICIES
 from agents.residual import ResidualVecEnv
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
@@ -320,9 +320,7 @@ def make_model(
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):
         policy_kwargs["squash_output"] = True
-    policy = "MlpPolicy"
     if algo == "ppo_lstm":
-        policy = "MlpLstmPolicy"
         shared = hp.pop("shared_lstm")
         policy_kwargs.update(
             lstm_hidden_size=hp.pop("lstm_hidden_size"),
@@ -335,7 +333,7 @@ def make_model(
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
     model = algorithm_class(algo)(
-        policy,
+        POLICIES[algo],
         venv,
         policy_kwargs=policy_kwargs,
         seed=seed,

@@ -136,7 +136,9 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
         raise ValueError(f"{path} has no entry for {key} (and no default entry)")
     entry = dict(entries[name])
     source = f"{path.name}: {name}"
-    policy = "MlpLstmPolicy" if algo == "ppo_lstm" else "MlpPolicy"
+    from agents.config import POLICIES
+
+    policy = POLICIES[algo]
     if entry.get("policy", policy) != policy:
         raise ValueError(f"{source}: policy must be {policy}, got {entry['policy']!r}")
     recipe = Recipe()

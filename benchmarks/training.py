@@ -22,7 +22,7 @@ import time
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
-from agents.config import default_hyperparameters
+from agents.config import ALGORITHMS, OFF_POLICY, default_hyperparameters
 from agents.factory import make_model, make_vec_env
 
 ENV = "RiserVessel3D-v1"
@@ -80,7 +80,7 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> 
             "action_scale": recipe.get("action_scale", 1.0),
         }
         venv = TimedVecEnv(make_vec_env(ENV, n_envs, action_repeat=repeat, gamma=hp["gamma"], **stack))
-    on_policy = algo in ("ppo", "ppo_lstm")
+    on_policy = algo not in OFF_POLICY
     if not on_policy:
         hp["learning_starts"] = min(hp.get("learning_starts", 0), 1000)
     model = make_model(algo, venv, hp, seed=0, tensorboard_log=None, zero_init=zero_init)
@@ -98,7 +98,7 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=65536, help="env steps per measurement (default: 65536)")
     parser.add_argument("--n-envs", type=int, nargs="+", default=[8, 64], help="batch sizes (default: 8 64)")
-    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=["ppo", "ppo_lstm", "sac", "td3"])
+    parser.add_argument("--algos", nargs="+", default=["ppo", "sac"], choices=sorted(ALGORITHMS))
     parser.add_argument(
         "--recipe", action="store_true", help="train with each algorithm's from-scratch recipe (its own n_envs)"
     )
@@ -111,7 +111,7 @@ def main(argv=None) -> None:
 
             recipe = load_recipe(algo, ENV, residual=False)
         for n in [recipe["n_envs"]] if recipe else args.n_envs:
-            on_policy = algo in ("ppo", "ppo_lstm")
+            on_policy = algo not in OFF_POLICY
             steps = args.steps if on_policy else max(2000, args.steps // 8)  # off-policy is ~10x slower
             if recipe and not on_policy:
                 steps *= recipe.get("action_repeat", 1)  # as many gradient steps as without repeat
