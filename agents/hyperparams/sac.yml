@@ -2,8 +2,8 @@
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
 # n_timesteps counts agent steps: 100000 decisions of 1 s are 1M env steps. How the from-scratch
 # recipe was found (each of its changes measured): results/README.md, "SAC and TD3 from scratch".
-# The residual entries are agents/config.py's defaults, not a working recipe: residual SAC does
-# not beat the adaptive law.
+# The residual entries are agents/config.py's defaults with a 10 % residual and 16 envs (results/README.md,
+# "Residual SAC and TD3"): residual SAC changes the adaptive law little.
 
 # From scratch: the parts of the PPO recipe that apply (1 s decisions, reward normalisation,
 # quiet gSDE exploration resampled every 4 decisions), and four fixes for SAC, each measured:
@@ -44,15 +44,19 @@ RiserVessel3D-v1: &scratch
 RiserVessel3DRandom-v1:
   <<: *scratch
 
-# Residual on the adaptive law: alpha 0.2 (at 0.5 SAC's white exploration noise costs too much
-# rate penalty), agents/config.py's defaults, 300k env steps.
+# Residual on the adaptive law: alpha 0.1, agents/config.py's defaults, 16 envs, 300k env steps.
+# Measured on the random task (seed 0, 100k env steps, validation seeds 10000-10003, law 111.5):
+# alpha 0.2 was worse than the law from the first validation (146-159; with the from-scratch
+# recipe's quiet gSDE, entropy 0.01, no warm-up and reward normalisation: 256-561), 0.1 reached
+# 101.8, 0.05 stayed at the law (106.8-112.7); at 0.1 the previous action observed (TD3's fix)
+# made it drift away late (98-210).
 RiserVessel3DResidual-v1: &residual
-  n_envs: 8
+  n_envs: 16
   n_timesteps: 300000
   policy: MlpPolicy
   normalize: false
   env_kwargs:
-    alpha: 0.2
+    alpha: 0.1
     base: adaptive
   learning_rate: 3.0e-4
   buffer_size: 200000

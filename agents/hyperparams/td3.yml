@@ -33,15 +33,24 @@ RiserVessel3D-v1: &scratch
 RiserVessel3DRandom-v1:
   <<: *scratch
 
-# Residual on the adaptive law: agents/config.py's TD3 defaults, alpha 0.2, 300k env steps.
+# Residual on the adaptive law: alpha 0.1, the previous action observed (the rate cost depends
+# on it), the actor updated every 8 critic updates (policy_delay 8), agents/config.py's other TD3
+# defaults, 16 envs, 300k env steps. Measured on the random task (seed 0, 100k env steps,
+# validation seeds 10000-10003, law 111.5): with the defaults the deterministic actor runs to
+# its bounds (|c| > 0.9 on 57-85 % of the steps), a constant push that makes the law worse
+# (alpha 0.2: 393-659; 0.1: 187-230; 0.05: 180-200; at 0.1, lr 1e-4: 189-515, exploration std
+# 0.5: 154-233);
+# the previous action observed: 117-157; with policy_delay 8 too: 88.5-131, 92.9 at 100k.
 RiserVessel3DResidual-v1: &residual
-  n_envs: 8
+  n_envs: 16
   n_timesteps: 300000
   policy: MlpPolicy
   normalize: false
   env_kwargs:
-    alpha: 0.2
+    alpha: 0.1
     base: adaptive
+  env_wrapper:
+    - riser_gym.wrappers.PreviousAction
   learning_rate: 1.0e-3
   buffer_size: 200000
   learning_starts: 2000
@@ -54,7 +63,7 @@ RiserVessel3DResidual-v1: &residual
   noise_std: 0.1
   target_policy_noise: 0.2
   target_noise_clip: 0.5
-  policy_delay: 2
+  policy_delay: 8
   policy_kwargs: "dict(net_arch=[64, 64])"
 
 RiserVessel3DRandomResidual-v1:
