@@ -36,11 +36,12 @@ RiserVessel3DRandom-v1:
 # Residual on the adaptive law: alpha 0.1, the previous action observed (the rate cost depends
 # on it), the actor updated every 8 critic updates (policy_delay 8), agents/config.py's other TD3
 # defaults, 16 envs, 300k env steps. Measured on the random task (seed 0, 100k env steps,
-# validation seeds 10000-10003, law 111.5): with the defaults the deterministic actor runs to
-# its bounds (|c| > 0.9 on 57-85 % of the steps), a constant push that makes the law worse
-# (alpha 0.2: 393-659; 0.1: 187-230; 0.05: 180-200; at 0.1, lr 1e-4: 189-515, exploration std
-# 0.5: 154-233);
-# the previous action observed: 117-157; with policy_delay 8 too: 88.5-131, 92.9 at 100k.
+# validation seeds 10000-10003, law 111.5; results/diagnostics/residual_offpolicy/): with the
+# defaults the deterministic actor runs to its bounds (at alpha 0.05, |c| > 0.9 on 50-86 % of the
+# steps per axis), a near-constant push that makes the law worse (alpha 0.2: 393-659; 0.1:
+# 187-230; 0.05: 178-200; at 0.1, lr 1e-4: 189-515, exploration std 0.5: 154-233); with the
+# previous action observed: 117-157 (still at the bounds); with policy_delay 8 too: 88.5-131,
+# 92.9 at 100k, and no step at the bounds.
 RiserVessel3DResidual-v1: &residual
   n_envs: 16
   n_timesteps: 300000
