@@ -14,12 +14,15 @@ for task in RiserVessel3D RiserVessel3DRandom; do
 done
 python results/aggregate.py results/RiserVessel3D-$version results/RiserVessel3DRandom-$version
 # learning curves (validation seeds 10000+): PPO from scratch (the recipe, actions ramped; and
-# the held recipe before it, 5 seeds), residual PPO with the recipe (1M, 3 seeds per task; 2M, 5
-# seeds; 2M on the tuned PD), SAC and TD3 from scratch (the recipes with the force bound, 3 seeds
-# per task; SAC before the bound: 3 seeds nominal, 1 random), recurrent PPO
+# the held recipe before it, 5 seeds), residual PPO (gamma 0.99: 1M, 3 seeds per task; 2M, 5
+# seeds; 2M on the tuned PD, 5 seeds; the nominal recipe's gamma 0.999, 2M, 5 seeds), SAC and TD3
+# from scratch (the recipes with the force bound, 3 seeds per task; SAC before the bound: 3 seeds
+# nominal, 1 random), recurrent PPO, residual SAC and TD3 (the recipes, on the law and on PD,
+# 3 seeds per task)
 for task in RiserVessel3D RiserVessel3DRandom; do
   for agent in ppo_scratch ppo_scratch_hold ppo_residual_recipe_1M ppo_residual_recipe_2M ppo_residual_recipe_2M_on_pd \
-      sac_scratch sac_scratch_unbounded td3_scratch ppo_lstm_scratch; do
+      ppo_residual_horizon_2M sac_scratch sac_scratch_unbounded td3_scratch ppo_lstm_scratch \
+      sac_residual_recipe sac_residual_recipe_on_pd td3_residual_recipe td3_residual_recipe_on_pd; do
     runs=(results/models/"$task"-v1_"$agent"_s*)
     [ -e "${runs[0]}" ] || continue  # not trained on this task
     python results/learning_curves.py results/curves/"$task"-v1_"$agent" "${runs[@]}"

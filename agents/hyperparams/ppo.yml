@@ -42,22 +42,27 @@ RiserVessel3DRandom-v1: &random
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   ent_coef: 0.001
 
-# Residual on the adaptive law (no action repeat: the law acts every 0.1 s period), 1M env steps:
-# -11.9% +- 6.3% vs the law (3 seeds); at 2M (STEPS=2000000 bash results/residual_ppo.sh)
-# -14.0% +- 4.7% (5 seeds). The bar (-30%) is not met here: results/README.md.
+# Residual on the adaptive law (no action repeat: the law acts every 0.1 s period), nominal plant:
+# the from-scratch recipe with a longer horizon, gamma 0.999 and GAE lambda 0.99 (the residual
+# decides every 0.1 s, so 0.99 sees about 10 s ahead, against modes of 36 s and 139 s), 2M env
+# steps. With gamma 0.99 it reached -11.9% +- 6.3% vs the law at 1M (3 seeds) and -14.0% +- 4.7%
+# at 2M (5 seeds); results/README.md, "Residual PPO with a longer horizon".
 RiserVessel3DResidual-v1:
   <<: *scratch
-  n_timesteps: 1000000
+  n_timesteps: 2000000
   env_wrapper: null
+  gamma: 0.999
+  gae_lambda: 0.99
   env_kwargs:
     alpha: 0.5
     base: adaptive
 
-# Residual on the adaptive law, randomised plants: -29.6% +- 15.1% at 1M (3 seeds), -39.4% +- 4.7%
-# at 2M (5 seeds).
+# Residual on the adaptive law, randomised plants: gamma 0.99 (0.999 with lambda 0.99 was worse
+# here: best validation 111.8 by 1.2M against 81.1), 2M env steps: -39.4% +- 4.7% (5 seeds);
+# -29.6% +- 15.1% at 1M (3 seeds).
 RiserVessel3DRandomResidual-v1:
   <<: *random
-  n_timesteps: 1000000
+  n_timesteps: 2000000
   env_wrapper: null
   env_kwargs:
     alpha: 0.5

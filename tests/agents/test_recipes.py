@@ -59,11 +59,17 @@ def _settings(config: dict) -> dict:
 
 
 @pytest.mark.parametrize(
-    "pattern",
-    ["*_ppo_scratch_s*", "*_ppo_residual_recipe_1M_s*", "*_sac_scratch_s*", "*_td3_scratch_s*"],
+    "patterns",
+    [
+        ["*_ppo_scratch_s*"],
+        # the residual recipe: a longer horizon on the nominal plant only
+        ["RiserVessel3D-v1_ppo_residual_horizon_2M_s*", "RiserVessel3DRandom-v1_ppo_residual_recipe_2M_s*"],
+        ["*_sac_scratch_s*"],
+        ["*_td3_scratch_s*"],
+    ],
 )
-def test_the_committed_models_were_trained_with_the_shipped_recipe(pattern):
-    runs = sorted((ROOT / "results" / "models").glob(pattern))
+def test_the_committed_models_were_trained_with_the_shipped_recipe(patterns):
+    runs = sorted(run for pattern in patterns for run in (ROOT / "results" / "models").glob(pattern))
     assert {_config(run / "config.json")["env"] for run in runs} == set(TASKS)
     for run in runs:
         config = _config(run / "config.json")
