@@ -55,6 +55,7 @@ def test_gymnasium_vector_wrappers_on_the_native_env():
         ("sac", "RiserVessel3DRandomResidual-v1", ["n_envs:1", "learning_starts:50", "batch_size:32"]),
         ("ppo_lstm", "RiserVessel3DRandom-v1", ["n_envs:2", "n_steps:64", "batch_size:64", "n_epochs:1"]),
         ("sac", "RiserVessel3DRandom-v1", ["n_envs:1", "batch_size:32"]),  # ActionRepeat, ActionScale, PreviousAction
+        ("td3", "RiserVessel3DResidual-v1", ["n_envs:1", "learning_starts:50", "batch_size:32"]),  # PreviousAction
     ],
 )
 def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, overrides):
@@ -64,6 +65,8 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     import subprocess
     import sys
     from pathlib import Path
+
+    import yaml  # rl-zoo3's dependency
 
     conf = Path(__file__).resolve().parents[2] / "agents" / "hyperparams" / f"{algo}.yml"
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id, "--gym-packages", "riser_gym"]
@@ -76,9 +79,12 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
 
     model = algorithm_class(algo).load(run / f"{env_id}.zip", device="cpu")
     env = gym.make(env_id)
-    if model.observation_space.shape[0] == env.observation_space.shape[0] + 3:  # SAC's: its previous action too
+    wrappers = yaml.safe_load(conf.read_text())[env_id].get("env_wrapper") or []
+    if "riser_gym.wrappers.PreviousAction" in [next(iter(w)) if isinstance(w, dict) else w for w in wrappers]:
         from riser_gym.wrappers import PreviousAction
 
+        # rl-zoo3 applied the recipe's wrapper: the model observes the previous action too
+        assert model.observation_space.shape[0] == env.observation_space.shape[0] + 3
         env = PreviousAction(env)
     obs, _ = env.reset(seed=0)
     action, _ = model.predict(obs, deterministic=True)
