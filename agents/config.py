@@ -103,8 +103,8 @@ POLICIES = {"ppo": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy", "sac": "MlpPolicy",
 
 #: Default residual size ``alpha`` (a fraction of the force limits) per algorithm, chosen by the
 #: short searches reported in results/README.md: PPO with gSDE improves steadily at 0.5; SAC and
-#: TD3 made the law worse at 0.2 from their first evaluations (their actors, following a critic
-#: that knows little yet, push to the bounds), so they take 0.1.
+#: TD3 made the law worse at 0.2 from their first evaluations (TD3's deterministic actor runs to
+#: the residual's bounds: results/diagnostics/residual_offpolicy/), so they take 0.1.
 RESIDUAL_ALPHA = {"ppo": 0.5, "ppo_lstm": 0.5, "sac": 0.1, "td3": 0.1}
 
 #: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
