@@ -66,6 +66,8 @@ def _settings(config: dict) -> dict:
         ["RiserVessel3D-v1_ppo_residual_horizon_2M_s*", "RiserVessel3DRandom-v1_ppo_residual_recipe_2M_s*"],
         ["*_sac_scratch_s*"],
         ["*_td3_scratch_s*"],
+        ["*_sac_residual_recipe_s*"],
+        ["*_td3_residual_recipe_s*"],
     ],
 )
 def test_the_committed_models_were_trained_with_the_shipped_recipe(patterns):
