@@ -45,8 +45,9 @@ RiserVessel3DRandom-v1: &random
 # Residual on the adaptive law (no action repeat: the law acts every 0.1 s period), nominal plant:
 # the from-scratch recipe with a longer horizon, gamma 0.999 and GAE lambda 0.99 (the residual
 # decides every 0.1 s, so 0.99 sees about 10 s ahead, against modes of 36 s and 139 s), 2M env
-# steps. With gamma 0.99 it reached -11.9% +- 6.3% vs the law at 1M (3 seeds) and -14.0% +- 4.7%
-# at 2M (5 seeds); results/README.md, "Residual PPO with a longer horizon".
+# steps: -30.3% +- 6.7% vs the law (5 seeds, held-out), chattering 1.9e5 against the law's 1.1e5.
+# With gamma 0.99 it reached -11.9% +- 6.3% vs the law at 1M (3 seeds) and -14.0% +- 4.7%
+# at 2M (5 seeds); results/README.md, "Residual on the adaptive law".
 RiserVessel3DResidual-v1:
   <<: *scratch
   n_timesteps: 2000000

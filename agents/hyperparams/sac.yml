@@ -49,7 +49,8 @@ RiserVessel3DRandom-v1:
 # alpha 0.2 was worse than the law from the first validation (146-159; with the from-scratch
 # recipe's quiet gSDE, entropy 0.01, no warm-up and reward normalisation: 256-561), 0.1 reached
 # 101.8, 0.05 stayed at the law (106.8-112.7); at 0.1 the previous action observed (TD3's fix)
-# made it drift away late (98-210).
+# made it drift away late (98-210). Held-out, 3 seeds: -11.5% +- 25.5% vs the law nominal, -7.1% +-
+# 13.6% random; on the tuned PD (base: pd) +1.1% / +11.2% vs PD (results/README.md).
 RiserVessel3DResidual-v1: &residual
   n_envs: 16
   n_timesteps: 300000

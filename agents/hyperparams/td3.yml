@@ -41,7 +41,8 @@ RiserVessel3DRandom-v1:
 # steps per axis), a near-constant push that makes the law worse (alpha 0.2: 393-659; 0.1:
 # 187-230; 0.05: 178-200; at 0.1, lr 1e-4: 189-515, exploration std 0.5: 154-233); with the
 # previous action observed: 117-157 (still at the bounds); with policy_delay 8 too: 88.5-131,
-# 92.9 at 100k, and no step at the bounds.
+# 92.9 at 100k, and no step at the bounds. Held-out, 3 seeds: -28.0% +- 15.7% vs the law nominal,
+# +15.3% +- 57.8% random; on the tuned PD (base: pd) +1.2% / +27.3% vs PD (results/README.md).
 RiserVessel3DResidual-v1: &residual
   n_envs: 16
   n_timesteps: 300000
