@@ -34,6 +34,10 @@ def residual_actions(policy, venv, seed: int, steps: int) -> np.ndarray:
     return np.stack(actions)
 
 
+def _axes(values) -> str:
+    return ", ".join(f"{x:.2f}" for x in values)
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("env")
@@ -50,8 +54,7 @@ def main(argv=None) -> None:
         policy, venv = load_policy(name, args.env, args.episodes)
         actions = residual_actions(policy, venv, args.seed, gym.spec(args.env).max_episode_steps)
         c, change = np.abs(actions), np.abs(np.diff(actions, axis=0)).mean()
-        fmt = lambda v: ", ".join(f"{x:.2f}" for x in v)  # noqa: E731
-        print(f"| {name} | {fmt(c.mean((0, 1)))} | {fmt((c > 0.9).mean((0, 1)))} | {change:.3f} |")
+        print(f"| {name} | {_axes(c.mean((0, 1)))} | {_axes((c > 0.9).mean((0, 1)))} | {change:.3f} |")
 
 
 if __name__ == "__main__":
