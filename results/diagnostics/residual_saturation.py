@@ -17,7 +17,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 import riser_gym  # noqa: E402, F401  (registers the tasks)
-from agents.factory import load_policy, read_run_config  # noqa: E402
+from agents.factory import load_policy, model_files, read_run_config  # noqa: E402
 
 
 def residual_actions(policy, venv, seed: int, steps: int) -> np.ndarray:
@@ -48,8 +48,8 @@ def main(argv=None) -> None:
     print("| policy | mean abs c (p, q, r) | share at the bounds (p, q, r) | mean abs change per step |")
     print("|---|---|---|---|")
     for name in args.policies:
-        run = Path(name) if Path(name).is_dir() else Path(name).parent
-        if not read_run_config(run)["residual"]:
+        run_dir, _, _ = model_files(name)
+        if not read_run_config(run_dir)["residual"]:
             raise SystemExit(f"{name}: not a residual agent")
         policy, venv = load_policy(name, args.env, args.episodes)
         actions = residual_actions(policy, venv, args.seed, gym.spec(args.env).max_episode_steps)

@@ -79,8 +79,9 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
 
     model = algorithm_class(algo).load(run / f"{env_id}.zip", device="cpu")
     env = gym.make(env_id)
-    wrappers = yaml.safe_load(conf.read_text())[env_id].get("env_wrapper") or []
-    if "riser_gym.wrappers.PreviousAction" in [next(iter(w)) if isinstance(w, dict) else w for w in wrappers]:
+    from agents.recipes import _wrappers  # the recipe loader's own reading of env_wrapper
+
+    if _wrappers(yaml.safe_load(conf.read_text())[env_id].get("env_wrapper"), env_id)["previous_action"]:
         from riser_gym.wrappers import PreviousAction
 
         # rl-zoo3 applied the recipe's wrapper: the model observes the previous action too
