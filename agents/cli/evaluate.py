@@ -226,7 +226,14 @@ def plot(summary: dict, traces: dict, out: Path) -> None:
 
 
 def main(argv=None) -> None:
-    evaluate(parse_args(argv))
+    from riser_gym.extras import MissingExtra, require
+
+    args = parse_args(argv)
+    try:
+        require("rl", what="evaluate.py")
+    except MissingExtra as error:
+        _fail(str(error))
+    evaluate(args)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,14 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> None:
+    from riser_gym.extras import MissingExtra, require
+
     args = parse_args(argv)
+    try:
+        require("distributed", "rl", what="sweep.py")
+    except MissingExtra as error:
+        print(f"sweep.py: error: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
     try:
         from agents.sweep import SpecError, expand_trials, load_spec, run_search, run_sweep, train_argv, trial_row
     except ImportError as error:  # ray or yaml missing

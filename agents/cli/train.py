@@ -568,9 +568,15 @@ def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from agents.checkpoints import RunLocked
+    from riser_gym.extras import MissingExtra, require
 
     args = parse_args(argv)
+    try:
+        require("rl", what="train.py")
+    except MissingExtra as error:
+        _fail(str(error))
+    from agents.checkpoints import RunLocked
+
     if args.resume is not None:
         try:
             config = resume_config(args, argv)

@@ -22,6 +22,9 @@ class RiserRenderer:
     """
 
     def __init__(self, s: np.ndarray, displacement_limit: float, size: tuple[int, int] = (480, 480)) -> None:
+        from riser_gym.extras import require
+
+        require("render", what="render()")
         # the Agg canvas directly: no pyplot, no global backend change
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
