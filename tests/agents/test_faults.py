@@ -22,6 +22,7 @@ import torch
 from agents import checkpoints
 from agents.checkpoints import RunLocked, newest_complete, run_lock, verify, write_checkpoint
 from agents.cli import evaluate, train
+from tests.limits import HANG_GUARD_S
 
 ROOT = Path(__file__).resolve().parents[2]
 #: PPO on the random task with everything that carries state across a resume: observation and
@@ -86,7 +87,7 @@ def uninterrupted(tmp_path_factory) -> Path:
     return out
 
 
-def _wait_for_checkpoint(run_dir: Path, after: int, process: subprocess.Popen, timeout: float = 120.0) -> int:
+def _wait_for_checkpoint(run_dir: Path, after: int, process: subprocess.Popen, timeout: float = HANG_GUARD_S) -> int:
     """Wait until ``run_dir`` has a complete checkpoint newer than ``after``; its step."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -117,7 +118,7 @@ def test_a_run_killed_again_and_again_ends_with_the_uninterrupted_model(uninterr
         process = _start(*command)
         seen = _wait_for_checkpoint(out, seen, process)
         process.send_signal(signal.SIGINT if fault == "SIGINT" else signal.SIGKILL)
-        log, _ = process.communicate(timeout=120)
+        log, _ = process.communicate(timeout=HANG_GUARD_S)
         logs.append(log)
         if fault == "SIGINT":  # a checkpoint at the next rollout start, then a clean exit
             assert process.returncode == 128 + signal.SIGINT, log

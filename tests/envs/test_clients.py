@@ -11,6 +11,7 @@ import pytest
 from gymnasium.vector import AutoresetMode
 
 import riser_gym  # noqa: F401  (registers the ids)
+from tests.limits import HANG_GUARD_S
 
 
 @pytest.mark.parametrize("mode", [AutoresetMode.SAME_STEP, AutoresetMode.DISABLED], ids=lambda m: m.value)
@@ -27,6 +28,25 @@ def test_torchrl_wraps_the_native_vector_env(mode):
     assert done[:, 2].all() and done[:, 5].all() and not done[:, [0, 1, 3, 4, 6]].any()  # episodes of 3 steps
     if mode == AutoresetMode.SAME_STEP:  # torchrl reads the (all numeric) info here
         assert rollout["next", "termination_code"].eq(0).all()
+
+
+def test_the_docs_torchrl_example_runs_and_the_default_autoreset_is_refused():
+    """docs/environments.md's torchrl block, run as written; and the reason it names: torchrl's
+    GymWrapper refuses the NEXT_STEP default (if torchrl ever accepts it, the docs should say so)."""
+    pytest.importorskip("torchrl")
+    import re
+    from pathlib import Path
+
+    from torchrl.envs import GymWrapper
+
+    page = (Path(__file__).resolve().parents[2] / "docs" / "environments.md").read_text()
+    block = re.search(r"<!-- example:torchrl -->\n```python\n(.*?)\n```", page, re.S)
+    assert block, "docs/environments.md has no torchrl example block"
+    namespace: dict = {}
+    exec(compile(block.group(1), "docs/environments.md:torchrl", "exec"), namespace)
+    assert tuple(namespace["rollout"].batch_size) == (4, 5)
+    with pytest.raises(Exception, match="(?i)autoreset|auto-reset|NEXT_STEP|next_step"):
+        GymWrapper(gym.make_vec("RiserVessel3D-v1", 2))
 
 
 def test_torchrl_vectorises_the_single_env():
@@ -72,7 +92,7 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id, "--gym-packages", "riser_gym"]
     command += ["--conf-file", str(conf), "-n", "256", "--eval-freq", "-1", "-f", str(tmp_path), "--seed", "0"]
     command += ["--log-interval", "-1", "--hyperparams", *overrides]
-    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     run = tmp_path / algo / f"{env_id}_1"
     from agents.factory import algorithm_class

@@ -26,6 +26,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
+from tests.limits import HANG_GUARD_S
 
 ENV_IDS = sorted(riser_gym.ENV_IDS)
 PARTS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
@@ -61,7 +62,7 @@ def test_registration_in_a_fresh_process_and_lazy_imports():
         "heavy = [m for m in ('matplotlib', 'stable_baselines3', 'torch') if m in sys.modules]\n"
         "assert not heavy, heavy\n"
     )
-    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=HANG_GUARD_S)
 
 
 # ---------------------------------------------------------------------- checkers
