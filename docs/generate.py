@@ -2,22 +2,27 @@
 
     python docs/generate.py            # rewrite the blocks in place
     python docs/generate.py --check    # exit 1 if a block is out of date (tests/project/test_docs.py)
+    python docs/generate.py --record envs   # rerun a recorded command (docs/recordings.py), then rewrite
 
 A block sits between ``<!-- generated:NAME -->`` and ``<!-- /generated:NAME -->``; everything
 outside the markers is written by hand. The blocks: the registered task ids, the env's
 docstring, the task's keyword arguments with their defaults (read from the ``TaskConfig``
 dataclass), ``train.py``'s flags with their defaults (read from its parser) and every
-algorithm's hyperparameters (read from the dataclasses of ``agents/config.py``).
+algorithm's hyperparameters (read from the dataclasses of ``agents/config.py``), and the
+recorded outputs of commands (speed figures, the main job's output: :mod:`recordings`).
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import inspect
 import re
 import sys
 from pathlib import Path
+
+import recordings  # docs/recordings.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -131,6 +136,8 @@ BLOCKS = {
     "docs/environments.md": {"env-ids": env_ids, "env-docstring": env_docstring, "task-kwargs": task_kwargs},
     "docs/training.md": {"train-flags": train_flags, "hyperparameters": hyperparameters},
 }
+for _name, _recording in recordings.RECORDINGS.items():
+    BLOCKS.setdefault(_recording.doc, {})[f"recording-{_name}"] = functools.partial(recordings.block, _name)
 
 
 def render(text: str, blocks: dict) -> str:
@@ -147,8 +154,23 @@ def render(text: str, blocks: dict) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--check", action="store_true", help="report out-of-date blocks, change nothing")
+    parser.add_argument(
+        "--record",
+        nargs="+",
+        choices=[*recordings.RECORDINGS, "all"],
+        default=[],
+        help="rerun these recorded commands first (all: every one)",
+    )
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
+    for name in list(recordings.RECORDINGS) if "all" in args.record else args.record:
+        print(f"recording {name} ...", flush=True)
+        recordings.record(name)
+    outdated = {name: reason for name in recordings.RECORDINGS if (reason := recordings.stale(name))}
+    if args.check and outdated:
+        for name, reason in outdated.items():
+            print(f"{reason} (run python docs/generate.py --record {name})", file=sys.stderr)
+        return 1
     stale = []
     for relative, blocks in BLOCKS.items():
         path = ROOT / relative

@@ -84,3 +84,34 @@ def test_the_readme_is_short_and_has_the_two_commands():
     assert main_job.startswith("python3 -m venv .venv") and "train.py" in main_job and "evaluate.py" in main_job
     assert commands[1].endswith("python -m pytest -q")
     assert "python -m pytest -q" in (ROOT / ".ci" / "run").read_text()  # CI runs the README's test command
+
+
+def test_a_recording_goes_stale_when_the_code_it_measured_changes(tmp_path, monkeypatch):
+    """docs/recordings.py's fingerprint: a docstring or comment changes nothing, a line of code does."""
+    sys.path.insert(0, str(ROOT / "docs"))
+    try:
+        import recordings
+    finally:
+        sys.path.remove(str(ROOT / "docs"))
+    monkeypatch.setattr(recordings, "ROOT", tmp_path)
+    module = tmp_path / "pkg" / "step.py"
+    module.parent.mkdir()
+    module.write_text('"""Steps."""\n\ndef step(x):\n    """One step."""\n    return x + 1  # the increment\n')
+    before = recordings.fingerprint(("pkg",))
+    module.write_text('"""Steps, reworded."""\n\ndef step(x):\n    """One step, reworded."""\n    return x + 1\n')
+    assert recordings.fingerprint(("pkg",)) == before
+    module.write_text('"""Steps."""\n\ndef step(x):\n    """One step."""\n    return x + 2\n')
+    assert recordings.fingerprint(("pkg",)) != before
+    (tmp_path / "pkg" / "recipe.yml").write_text("gamma: 0.99\n")
+    assert recordings.fingerprint(("pkg",)) != before
+
+
+def test_the_quick_recording_runs_the_readmes_main_job():
+    sys.path.insert(0, str(ROOT / "docs"))
+    try:
+        import recordings
+    finally:
+        sys.path.remove(str(ROOT / "docs"))
+    commands = recordings.RECORDINGS["quick"].commands
+    assert [c[1] for c in commands] == ["train.py", "evaluate.py"]
+    assert recordings.load("quick")["commands"] == [list(c) for c in commands]
