@@ -117,7 +117,9 @@ def record(name: str) -> dict:
         argv = [sys.executable if command[0] == "python" else command[0], *command[1:]]
         done = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, env=dict(os.environ, COLUMNS="100"))
         if done.returncode != 0:
-            raise RuntimeError(f"recording {name}: {shlex.join(command)} exited {done.returncode}:\n{done.stderr[-3000:]}")
+            raise RuntimeError(
+                f"recording {name}: {shlex.join(command)} exited {done.returncode}:\n{done.stderr[-3000:]}"
+            )
         outputs.append(f"$ {shlex.join(command)}\n{_clean(done.stdout)}")
     result = {
         "commands": [list(c) for c in recording.commands],

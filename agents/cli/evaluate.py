@@ -21,17 +21,26 @@ import time
 from pathlib import Path
 
 REFERENCE = "adaptive"
+#: What evaluate.py scores when no policy is given.
+DEFAULT_POLICIES = ("zero", "pd", "sgn", "adaptive")
 
 
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", default="RiserVessel3D-v1", help="registered task id")
     parser.add_argument(
+        "policy",
+        nargs="*",
+        help="policies, as for --policies (evaluate.py runs/x is evaluate.py --policies runs/x); "
+        "both may be given, positional ones first",
+    )
+    parser.add_argument(
         "--policies",
         nargs="+",
-        default=["zero", "pd", "sgn", "adaptive"],
+        default=None,
         help="baseline names (zero, pd, sgn, adaptive, adaptive_pd, lqg, adaptive_kf, sgn_kf, pd_kf), "
-        "train.py run directories and/or SB3 model zips in them (e.g. runs/x/final_model.zip)",
+        "train.py run directories and/or SB3 model zips in them (e.g. runs/x/final_model.zip); "
+        f"default, with no positional policy either: {' '.join(DEFAULT_POLICIES)}",
     )
     parser.add_argument("--episodes", type=int, default=10, help="episodes per policy (default: 10)")
     parser.add_argument("--seed", type=int, default=1000, help="seed of the first episode (default: 1000)")
@@ -41,7 +50,11 @@ def parse_args(argv=None) -> argparse.Namespace:
     )
     parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
     parser.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    given = [*args.policy, *(args.policies or [])]
+    args.policies = list(dict.fromkeys(given)) if given else list(DEFAULT_POLICIES)
+    del args.policy
+    return args
 
 
 def _fail(message: str) -> None:
@@ -58,13 +71,14 @@ def _label(name: str) -> str:
 
 def evaluate(args: argparse.Namespace) -> dict:
     from agents.checkpoints import atomic_write_text
+    from agents.cli import parse_env_kwargs
     from agents.evaluation import METRICS, run_episodes, summarize
     from agents.factory import POLICY_NAMES, check_env_id, load_policy, model_files
 
     # every check before any work
     try:
         check_env_id(args.env)
-        env_kwargs = json.loads(args.env_kwargs)
+        env_kwargs = parse_env_kwargs(args.env_kwargs)
     except ValueError as error:
         _fail(str(error))
     if args.episodes < 2:

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agents.cli import parse_env_kwargs
 from baselines.residual import BASE_LAWS
 
 #: Baselines a residual agent can correct (the one name table; importing it loads no controller,
@@ -180,11 +181,9 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
     try:
         check_env_id(args.env)
         overrides = parse_overrides(args.algo, args.hp)
-        env_kwargs = json.loads(args.env_kwargs)
-    except ValueError as error:  # json.JSONDecodeError is a ValueError
+        env_kwargs = parse_env_kwargs(args.env_kwargs)
+    except ValueError as error:
         _fail(str(error))
-    if not isinstance(env_kwargs, dict):
-        _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
     try:  # the task's own checks of its keyword arguments (cheap: no step is taken)
         from riser_gym.envs.sb3 import make_sb3_vec_env
 
@@ -283,11 +282,10 @@ def apply_recipe(args: argparse.Namespace, argv: list[str] | None):
             setattr(args, dest, value)
     if recipe.get("task_kwargs"):  # the task's kwargs of the entry, those of --env-kwargs winning
         try:
-            given_kwargs = json.loads(args.env_kwargs)
+            given_kwargs = parse_env_kwargs(args.env_kwargs)
         except ValueError as error:
-            _fail(f"--env-kwargs: {error}")
-        if isinstance(given_kwargs, dict):  # validate() refuses anything else
-            args.env_kwargs = json.dumps({**recipe["task_kwargs"], **given_kwargs})
+            _fail(str(error))
+        args.env_kwargs = json.dumps({**recipe["task_kwargs"], **given_kwargs})
     if "zero_init" not in given:
         args.zero_init = True
     return recipe

@@ -464,6 +464,13 @@ def test_evaluate_scores_baselines_and_a_saved_model(tmp_path):
     assert (out / "scores.png").stat().st_size > 0 and (out / "traces.png").stat().st_size > 0
 
 
+def test_evaluate_takes_policies_positionally_as_after_policies():
+    assert evaluate.parse_args([]).policies == list(evaluate.DEFAULT_POLICIES)
+    assert evaluate.parse_args(["runs/x/model.zip"]).policies == ["runs/x/model.zip"]
+    assert evaluate.parse_args(["runs/x", "--policies", "zero", "runs/x"]).policies == ["runs/x", "zero"]
+    assert evaluate.parse_args(["--episodes", "3", "lqg", "pd"]).policies == ["lqg", "pd"]
+
+
 def test_evaluate_takes_a_model_zip_with_its_run_beside_it(tmp_path, capsys):
     run = _train(tmp_path, "ppo", "--normalize")
     out = tmp_path / "eval"
@@ -500,6 +507,7 @@ def test_evaluate_takes_a_model_zip_with_its_run_beside_it(tmp_path, capsys):
         (["--hp", "batch_size=big"], "expects a int"),
         (["--alpha", "2"], "--alpha"),
         (["--env-kwargs", "[1]"], "JSON object"),
+        (["--env-kwargs", "notjson"], "--env-kwargs must be a JSON object, got 'notjson'"),
         (["--action-repeat", "5"], "--action-repeat needs --no-residual"),
         (["--resume", "/nonexistent"], "not a training run directory"),
     ],
@@ -518,6 +526,8 @@ def test_bad_train_flags_fail_fast(argv, message, capsys, tmp_path):
         (["--policies", "nosuch"], "policy 'nosuch'"),
         (["--env", "Nope-v0"], "env must be one of"),
         (["--episodes", "1"], "--episodes"),
+        (["--env-kwargs", "notjson"], "--env-kwargs must be a JSON object, got 'notjson'"),
+        (["nosuch"], "policy 'nosuch'"),
     ],
 )
 def test_bad_evaluate_flags_fail_fast(argv, message, capsys, tmp_path):
