@@ -82,6 +82,7 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     """rl-zoo3's own train script on the registered id with agents/hyperparams/<algo>.yml as it
     is (its ActionRepeat wrapper, normalisation and policy kwargs), budget and batch shrunk."""
     pytest.importorskip("rl_zoo3")
+    import os
     import subprocess
     import sys
     from pathlib import Path
@@ -92,7 +93,10 @@ def test_rl_zoo3_trains_with_the_shipped_recipe(tmp_path, algo, env_id, override
     command = [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", env_id, "--gym-packages", "riser_gym"]
     command += ["--conf-file", str(conf), "-n", "256", "--eval-freq", "-1", "-f", str(tmp_path), "--seed", "0"]
     command += ["--log-interval", "-1", "--hyperparams", *overrides]
-    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=HANG_GUARD_S)
+    # one torch thread: the MLPs are tiny, and on a busy 2-core machine torch's thread pool made
+    # this run 5x slower (68 s against 12 s for the SAC case, measured side by side)
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    done = subprocess.run(command, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=HANG_GUARD_S)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     run = tmp_path / algo / f"{env_id}_1"
     from agents.factory import algorithm_class
