@@ -14,7 +14,7 @@ import torch
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
-from agents import checkpoints
+from agents import checkpoints, rundir
 from agents.checkpoints import env_state
 from agents.config import OFF_POLICY
 from agents.evaluation import run_episodes
@@ -98,14 +98,14 @@ class RunCallback(BaseCallback):
 
         model = self.model
         parts = {
-            "model.zip": lambda path: model.save(path, exclude=["train"]),
-            "env.pkl": lambda path: path.write_bytes(pickle.dumps(env_state(model.get_env()))),
-            "random.pkl": lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
-            "evaluations.json": lambda path: path.write_text(json.dumps(self.history, indent=1)),
+            rundir.CHECKPOINT_MODEL: lambda path: model.save(path, exclude=["train"]),
+            rundir.CHECKPOINT_ENV: lambda path: path.write_bytes(pickle.dumps(env_state(model.get_env()))),
+            rundir.CHECKPOINT_RANDOM: lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
+            rundir.CHECKPOINT_EVALUATIONS: lambda path: path.write_text(json.dumps(self.history, indent=1)),
         }
         if self.config["algo"] in OFF_POLICY:
-            parts["replay_buffer.pkl"] = model.save_replay_buffer
-        written = checkpoints.write_checkpoint(self.run_dir / "checkpoints", self.num_timesteps, parts)
+            parts[rundir.CHECKPOINT_REPLAY_BUFFER] = model.save_replay_buffer
+        written = checkpoints.write_checkpoint(self.run_dir / rundir.CHECKPOINTS, self.num_timesteps, parts)
         self.last_checkpoint = written.steps
 
     def _evaluate(self) -> None:

@@ -11,8 +11,9 @@ sizes and checksums alone: nothing is unpickled to test it.
 
 SB3 model zips and pickles are code: load only run directories you trust.
 
-The lock (``.lock``, created with ``O_EXCL``) holds the owner's pid, host and process start
-time; a lock whose process is gone is stale and is taken over, saying so.
+The lock (``.lock``) is an exclusive ``flock`` on that file, which the kernel releases when its
+process ends; the file names the owner's pid, host and process start time for messages, and
+a lock file whose process is gone is taken over, saying so.
 """
 
 from __future__ import annotations
@@ -32,8 +33,10 @@ __all__ = [
     "RunLocked",
     "atomic_write",
     "atomic_write_text",
+    "check_manifest",
     "env_state",
     "find_checkpoints",
+    "fsync_directory",
     "newest_complete",
     "run_lock",
     "set_aside",
@@ -52,7 +55,8 @@ LOCK = ".lock"
 # atomic writes
 
 
-def _fsync_dir(path: Path) -> None:
+def fsync_directory(path: Path) -> None:
+    """Make the renames in directory ``path`` durable (where the file system allows)."""
     with contextlib.suppress(OSError):  # not every file system lets a directory be opened
         fd = os.open(path, os.O_RDONLY)
         try:
@@ -76,7 +80,7 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
         os.replace(temporary, path)
     finally:
         temporary.unlink(missing_ok=True)
-    _fsync_dir(path.parent)
+    fsync_directory(path.parent)
     return path
 
 
@@ -132,14 +136,14 @@ def write_checkpoint(
         (temporary / MANIFEST).write_text(json.dumps(manifest, indent=1))
         with open(temporary / MANIFEST, "rb+") as handle:
             os.fsync(handle.fileno())
-        _fsync_dir(temporary)
+        fsync_directory(temporary)
         final = checkpoints / f"{CHECKPOINT_PREFIX}{int(steps):012d}"
         if final.exists():  # an earlier attempt reached the same step; this one replaces it
             shutil.rmtree(final)
         os.replace(temporary, final)
     finally:
         shutil.rmtree(temporary, ignore_errors=True)
-    _fsync_dir(checkpoints)
+    fsync_directory(checkpoints)
     complete = [c for c in find_checkpoints(checkpoints) if verify(c) is None]
     for old in complete[keep:]:
         shutil.rmtree(old.path, ignore_errors=True)
@@ -156,17 +160,51 @@ def find_checkpoints(checkpoints: str | Path) -> list[Checkpoint]:
     return sorted(found, key=lambda c: c.steps, reverse=True)
 
 
-def verify(checkpoint: Checkpoint) -> str | None:
-    """``None`` if the checkpoint is complete, else why not (from sizes and checksums only)."""
+def check_manifest(manifest, steps: int) -> dict[str, dict]:
+    """The ``{part: {"size", "sha256"}}`` of a checkpoint's manifest of ``steps`` steps, if it has
+    the schema :func:`write_checkpoint` writes: ``{"format": 1, "steps": <steps>, "files": {name:
+    {"size": <int >= 0>, "sha256": <64 hex digits>}, ...}}`` with at least one part, each a plain
+    file name; else a ``ValueError`` naming the field and what it must be."""
+    if not isinstance(manifest, dict):
+        raise ValueError(f"the manifest must be a JSON object, got {type(manifest).__name__}")
+    if manifest.get("format") != FORMAT or isinstance(manifest.get("format"), bool):
+        raise ValueError(f"manifest field 'format' must be {FORMAT}, got {manifest.get('format')!r}")
+    if manifest.get("steps") != steps or isinstance(manifest.get("steps"), bool):
+        raise ValueError(f"manifest field 'steps' must be {steps} (the directory's), got {manifest.get('steps')!r}")
+    files = manifest.get("files")
+    if not isinstance(files, dict) or not files:
+        raise ValueError(f"manifest field 'files' must map one or more part names to size and sha256, got {files!r}")
+    for name, entry in files.items():
+        if not name or name in (".", "..", MANIFEST) or "/" in name or "\\" in name:
+            raise ValueError(f"manifest field 'files' names {name!r}, which is not a part's file name")
+        if not isinstance(entry, dict):
+            raise ValueError(f"manifest field 'files.{name}' must be an object with size and sha256, got {entry!r}")
+        size, digest = entry.get("size"), entry.get("sha256")
+        if not isinstance(size, int) or isinstance(size, bool) or size < 0:
+            raise ValueError(f"manifest field 'files.{name}.size' must be an integer >= 0, got {size!r}")
+        if not (isinstance(digest, str) and len(digest) == 64 and all(c in "0123456789abcdef" for c in digest)):
+            raise ValueError(f"manifest field 'files.{name}.sha256' must be 64 hex digits, got {digest!r}")
+    return files
+
+
+def verify(checkpoint: Checkpoint, required: tuple[str, ...] = ()) -> str | None:
+    """``None`` if the checkpoint is complete (its manifest well formed, every part listed in it,
+    and every one of ``required``, present with its size and checksum), else why not: from the
+    manifest's fields, sizes and checksums only."""
     try:
-        manifest = json.loads((checkpoint.path / MANIFEST).read_text())
+        manifest = json.loads((checkpoint.path / MANIFEST).read_bytes().decode("utf-8"))
     except FileNotFoundError:
         return "no manifest (cut short while being written)"
-    except (OSError, ValueError) as error:
+    except (OSError, ValueError) as error:  # UnicodeDecodeError and JSONDecodeError are ValueErrors
         return f"unreadable manifest ({error})"
-    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT or manifest.get("steps") != checkpoint.steps:
-        return f"manifest of another format or step ({str(manifest)[:80]})"
-    for name, expected in manifest.get("files", {}).items():
+    try:
+        files = check_manifest(manifest, checkpoint.steps)
+    except ValueError as error:
+        return f"malformed manifest: {error}"
+    missing = [name for name in required if name not in files]
+    if missing:
+        return f"the manifest lists no {', '.join(missing)}"
+    for name, expected in files.items():
         path = checkpoint.path / name
         if not path.is_file():
             return f"{name} is missing"
@@ -177,15 +215,18 @@ def verify(checkpoint: Checkpoint) -> str | None:
     return None
 
 
-def newest_complete(checkpoints: str | Path) -> tuple[Checkpoint | None, list[tuple[Path, str]]]:
-    """The newest complete checkpoint, and the incomplete ones newer than it (with reasons),
-    including temporary directories a kill left behind."""
+def newest_complete(
+    checkpoints: str | Path, required: tuple[str, ...] = ()
+) -> tuple[Checkpoint | None, list[tuple[Path, str]]]:
+    """The newest complete checkpoint (:func:`verify`, with the ``required`` parts), and the
+    incomplete ones newer than it (with reasons), including temporary directories a kill left
+    behind."""
     checkpoints = Path(checkpoints)
     incomplete: list[tuple[Path, str]] = [
         (path, "cut short while being written") for path in checkpoints.glob(".tmp-*") if path.is_dir()
     ]
     for checkpoint in find_checkpoints(checkpoints):
-        reason = verify(checkpoint)
+        reason = verify(checkpoint, required)
         if reason is None:
             return checkpoint, incomplete
         incomplete.append((checkpoint.path, reason))
@@ -238,44 +279,74 @@ def _alive(holder: dict) -> bool:
     return started is None or _start_time(pid) in (None, started)
 
 
+def _read_holder(handle) -> dict:
+    handle.seek(0)
+    try:
+        holder = json.loads(handle.read() or "{}")
+    except ValueError:
+        holder = {}
+    return holder if isinstance(holder, dict) else {}
+
+
 @contextlib.contextmanager
 def run_lock(run_dir: str | Path, say: Callable[[str], None] = print):
     """Hold ``run_dir`` exclusively for the ``with`` block. Raises :class:`RunLocked` if a live
-    process holds it; a stale lock (its process gone) is taken over. Locks of another host are
-    never taken over (their processes cannot be checked from here)."""
+    process holds it.
+
+    The exclusion is the kernel's: an exclusive ``flock`` on ``.lock``, which ends with its
+    process however that dies, so two processes can never hold the lock at once (whatever the
+    file says, and however far its writer got). The file's content (pid, host, start time)
+    only names the holder in messages. A lock file left by a process that is gone is taken
+    over, saying so; one that names another host is never taken over (an ``flock`` there need
+    not reach here), nor one of a live local process (a train.py from before the ``flock``)."""
+    import fcntl
+
     path = Path(run_dir) / LOCK
     me = {"pid": os.getpid(), "host": socket.gethostname(), "started": _start_time(os.getpid())}
-    for _ in range(2):
+    while True:
+        handle = open(path, "a+")  # noqa: SIM115 (closed below, or by the with block's end)
         try:
-            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            try:
-                holder = json.loads(path.read_text())
-            except (OSError, ValueError):
-                holder = {}
-            if not isinstance(holder, dict):
-                holder = {}
-            if holder.get("host", me["host"]) != me["host"]:
-                raise RunLocked(
-                    f"{run_dir} is locked by pid {holder.get('pid')} on host {holder['host']} ({path}); "
-                    "delete the lock file if that run is certainly gone"
-                ) from None
-            if _alive(holder):
-                raise RunLocked(f"{run_dir} is in use by pid {holder['pid']} (lock {path})") from None
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = _read_holder(handle)
+            handle.close()
+            who = f"pid {holder['pid']}" if isinstance(holder.get("pid"), int) else "another process"
+            raise RunLocked(f"{run_dir} is in use by {who} (lock {path})") from None
+        except BaseException:
+            handle.close()
+            raise
+        try:  # the file may have been released and unlinked between our open and our flock
+            same = os.fstat(handle.fileno()).st_ino == os.stat(path).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        handle.close()
+    try:
+        holder = _read_holder(handle)
+        if holder.get("host", me["host"]) != me["host"]:
+            raise RunLocked(
+                f"{run_dir} is locked by pid {holder.get('pid')} on host {holder['host']} ({path}); "
+                "delete the lock file if that run is certainly gone"
+            )
+        if holder.get("pid") != me["pid"] and _alive(holder):
+            raise RunLocked(f"{run_dir} is in use by pid {holder['pid']} (lock {path})")
+        if holder:
             say(f"taking over the stale lock of pid {holder.get('pid')} (no longer running) on {run_dir}")
-            path.unlink(missing_ok=True)
-            continue
-        with os.fdopen(fd, "w") as handle:
-            handle.write(json.dumps(me))
-        break
-    else:
-        raise RunLocked(f"{run_dir}: could not take the lock {path}")
+        handle.seek(0)
+        handle.truncate()
+        handle.write(json.dumps(me))
+        handle.flush()
+        os.fsync(handle.fileno())
+    except BaseException:
+        handle.close()
+        raise
     try:
         yield path
     finally:
-        with contextlib.suppress(OSError, ValueError):
-            if json.loads(path.read_text()).get("pid") == me["pid"]:
-                path.unlink()
+        with contextlib.suppress(OSError):
+            path.unlink()  # while still holding it: a waiter that opened it retries (the inode test)
+        handle.close()
 
 
 # ---------------------------------------------------------------------------------------------

@@ -26,6 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents.reporting import summarize, t_quantile_975  # noqa: F401  (re-exported)
+from riser_gym.envs.task import NON_FINITE, TERMINATION_CODES
+
+NON_FINITE_CODE = TERMINATION_CODES[NON_FINITE]
 
 __all__ = ["METRICS", "EpisodeTraces", "run_episodes", "summarize", "t_quantile_975"]
 
@@ -76,13 +79,12 @@ def run_episodes(policy, venv, seed: int, trace_env: int | None = 0) -> tuple[di
             force = np.asarray(info["force"], dtype=float)
             totals["score"][i] -= float(rewards[i])
             totals["length"][i] += 1
-            ms = float(info["mean_square_displacement"])
-            if math.isfinite(ms):
-                sum_ms[i] += ms
-            totals["max_displacement"][i] = max(totals["max_displacement"][i], float(info["max_displacement"]))
-            slope = np.asarray(info["top_slope"], dtype=float)
-            angle = math.degrees(math.atan(math.hypot(slope[0], slope[1])))
-            totals["max_top_angle"][i] = max(totals["max_top_angle"][i], angle)
+            if info["termination_code"] != NON_FINITE_CODE:  # a lost state's info is a stand-in: not measured
+                sum_ms[i] += float(info["mean_square_displacement"])
+                totals["max_displacement"][i] = max(totals["max_displacement"][i], float(info["max_displacement"]))
+                slope = np.asarray(info["top_slope"], dtype=float)
+                angle = math.degrees(math.atan(math.hypot(slope[0], slope[1])))
+                totals["max_top_angle"][i] = max(totals["max_top_angle"][i], angle)
             totals["control_energy"][i] += float(force @ force) * control_dt
             if np.all(np.isfinite(previous_force[i])):
                 totals["chattering"][i] += float(np.abs(force - previous_force[i]).sum())

@@ -23,6 +23,7 @@ __all__ = [
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
+    "check_task_kwargs",
     "load_policy",
     "make_model",
     "make_vec_env",
@@ -62,6 +63,31 @@ def check_env_id(env_id: str) -> None:
     known = sorted(riser_gym.ENV_IDS)  # the residual ids wrap these; train.py --residual does it here
     if env_id not in known:
         raise ValueError(f"env must be one of {known}, got {env_id!r}")
+
+
+def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:
+    """The task's own checks of its keyword arguments (every number has its range there), then
+    one reset and one step of a single env, so that nothing the task accepts can fail only once
+    a run or an evaluation has written its first file. A ``ValueError`` of one line."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    if not isinstance(env_kwargs, dict):
+        raise ValueError(f"env kwargs must be a JSON object, got {json.dumps(env_kwargs)}")
+    try:
+        venv = make_sb3_vec_env(env_id, 1, **env_kwargs)
+    except TypeError as error:  # an unknown keyword
+        raise ValueError(str(error)) from None
+    try:
+        venv.reset()
+        venv.step(np.zeros((1, *venv.action_space.shape), dtype=venv.action_space.dtype))
+    except Exception as error:  # noqa: BLE001 (any failure of the task's first step is the kwargs')
+        lines = str(error).strip().splitlines()
+        raise ValueError(
+            f"{json.dumps(env_kwargs)}: the task fails at its first step ({type(error).__name__}: "
+            f"{lines[0] if lines else ''})"
+        ) from None
+    finally:
+        venv.close()
 
 
 def make_vec_env(
@@ -348,10 +374,11 @@ def make_model(
 
 
 def read_run_config(run_dir: str | Path) -> dict:
-    path = Path(run_dir) / "config.json"
-    if not path.is_file():
-        raise ValueError(f"{run_dir} is not a training run directory (no config.json)")
-    return json.loads(path.read_text())
+    """The run's checked ``config.json`` (:func:`agents.rundir.read_run_config`): a
+    ``ValueError`` naming the file and the field if it is not a run's config."""
+    from agents.rundir import read_run_config as read
+
+    return read(run_dir)
 
 
 def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:

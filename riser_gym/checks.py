@@ -18,12 +18,31 @@ def check_boolean(name: str, value) -> bool:
     return bool(value)
 
 
-def check_integer(name: str, value, minimum: int | None = None) -> int:
-    """``value`` as an ``int``, if it is an integer ``>= minimum``."""
-    if isinstance(value, bool) or not isinstance(value, Integral) or (minimum is not None and value < minimum):
-        allowed = "an integer" if minimum is None else f"an integer >= {minimum}"
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+def check_integer(name: str, value, minimum: int | None = None, maximum: int | None = None) -> int:
+    """``value`` as an ``int``, if it is an integer in ``[minimum, maximum]`` (either end may be
+    absent)."""
+    ok = not isinstance(value, bool) and isinstance(value, Integral)
+    if ok and minimum is not None:
+        ok = value >= minimum
+    if ok and maximum is not None:
+        ok = value <= maximum
+    if not ok:
+        if minimum is not None and maximum is not None:
+            allowed = f"an integer in [{minimum}, {maximum}]"
+        elif minimum is not None:
+            allowed = f"an integer >= {minimum}"
+        elif maximum is not None:
+            allowed = f"an integer <= {maximum}"
+        else:
+            allowed = "an integer"
+        raise ValueError(f"{name} must be {allowed}, got {_short(value)}")
     return int(value)
+
+
+def _short(value) -> str:
+    """``repr(value)``, cut to a readable length (a 10**30 or a long list stays one short line)."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def check_number(
@@ -51,5 +70,5 @@ def check_number(
             allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
         else:
             allowed = "a finite number"
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+        raise ValueError(f"{name} must be {allowed}, got {_short(value)}")
     return float(value)

@@ -49,6 +49,22 @@ def _fail(message: str) -> None:
     raise SystemExit(2)
 
 
+#: Episodes of one evaluation at most (one batched env holds them all), and the seeds' range
+#: (Gymnasium's seeds are non-negative; the last episode's seed stays below 2**32).
+MAX_EPISODES = 10_000
+MAX_SEED = 2**32 - 1
+#: The outputs (written to temporary files and renamed into place together at the end); while the
+#: policies are scored, what is done so far is in :data:`PARTIAL`.
+EPISODES, SUMMARY_JSON, SUMMARY_MD, SCORES_PNG, TRACES_PNG = (
+    "episodes.csv",
+    "summary.json",
+    "summary.md",
+    "scores.png",
+    "traces.png",
+)
+PARTIAL = "episodes.partial.csv"
+
+
 def _label(name: str) -> str:
     path = Path(name)
     if path.suffix == ".zip":  # <run>/<model>
@@ -56,26 +72,89 @@ def _label(name: str) -> str:
     return path.name if path.is_dir() else name
 
 
+def unique_labels(names: list[str]) -> tuple[dict[str, str], list[str]]:
+    """Each policy's label in the tables (:func:`_label`), made unique: policies whose labels
+    collide (``runs/ref`` and ``runs2/ref``) are labelled by as much of their path as tells them
+    apart (``#2``, ``#3`` appended if nothing does); returns the labels and a note per renamed one."""
+    labels = {name: _label(name) for name in names}
+    notes = []
+    for label in sorted(set(labels.values())):
+        same = [name for name in names if labels[name] == label]
+        if len(same) < 2:
+            continue
+        parts = {name: Path(name).resolve().with_suffix("").parts for name in same}
+        depth = 1
+        while depth < max(len(p) for p in parts.values()):
+            tails = {name: "/".join(parts[name][-depth:]) for name in same}
+            if len(set(tails.values())) == len(same):
+                break
+            depth += 1
+        tails = {name: "/".join(parts[name][-depth:]) for name in same}
+        if len(set(tails.values())) < len(same):
+            tails = {name: f"{label}#{k + 1}" for k, name in enumerate(same)}
+        for name in same:
+            labels[name] = tails[name]
+            notes.append(f"policy {name} labelled {tails[name]} (its name {label} is not unique)")
+    return labels, notes
+
+
+def check_arguments(args: argparse.Namespace) -> tuple[dict, list[str], dict, list[str]]:
+    """Every check of the command before any file is opened: ``(env_kwargs, names, labels,
+    notes)``; a one-line error naming the argument otherwise."""
+    from agents.factory import POLICY_NAMES, check_env_id, check_task_kwargs, model_files, read_run_config
+
+    try:
+        check_env_id(args.env)
+    except ValueError as error:
+        _fail(str(error))
+    try:
+        env_kwargs = json.loads(args.env_kwargs)
+    except ValueError as error:
+        _fail(f"--env-kwargs: not JSON ({error})")
+    if not isinstance(env_kwargs, dict):
+        _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    if not 2 <= args.episodes <= MAX_EPISODES:
+        _fail(f"--episodes must be in [2, {MAX_EPISODES}] (two for a confidence interval), got {args.episodes}")
+    if not 0 <= args.seed <= MAX_SEED - args.episodes + 1:
+        _fail(f"--seed must be in [0, {MAX_SEED - args.episodes + 1}] (with {args.episodes} episodes), got {args.seed}")
+    try:
+        check_task_kwargs(args.env, env_kwargs)
+    except ValueError as error:
+        _fail(f"--env-kwargs: {error}")
+    names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
+    notes = []
+    for name in names:
+        if name in POLICY_NAMES or (Path(name) / "apg.json").is_file():
+            continue
+        try:
+            run_dir, model_path, _ = model_files(name)
+            check_model_file(model_path)
+            config = read_run_config(run_dir)
+            merged = {**(config.get("env_kwargs") or {}), **env_kwargs}
+            check_task_kwargs(args.env, merged)
+        except ValueError as error:
+            _fail(f"policy {name!r}: {error}")
+        trained = (config["env"], config.get("env_kwargs") or {})
+        if trained != (args.env, merged):
+            notes.append(
+                f"policy {name} was trained on {config['env']} with env kwargs "
+                f"{json.dumps(config.get('env_kwargs') or {}, sort_keys=True)} and is scored on {args.env} with "
+                f"{json.dumps(merged, sort_keys=True)}"
+            )
+    if args.trace is not None:
+        unknown = [name for name in args.trace if name not in names]
+        if unknown:
+            _fail(f"--trace {' '.join(unknown)}: not among --policies {' '.join(names)}")
+    labels, renamed = unique_labels(names)
+    return env_kwargs, names, labels, renamed + notes
+
+
 def evaluate(args: argparse.Namespace) -> dict:
     from agents.checkpoints import atomic_write_text
     from agents.evaluation import METRICS, run_episodes, summarize
-    from agents.factory import POLICY_NAMES, check_env_id, load_policy, model_files
+    from agents.factory import load_policy
 
-    # every check before any work
-    try:
-        check_env_id(args.env)
-        env_kwargs = json.loads(args.env_kwargs)
-    except ValueError as error:
-        _fail(str(error))
-    if args.episodes < 2:
-        _fail(f"--episodes must be >= 2 (for a confidence interval), got {args.episodes}")
-    for name in args.policies:
-        if name not in POLICY_NAMES and not (Path(name) / "apg.json").is_file():
-            try:
-                check_model_file(model_files(name)[1])
-            except ValueError as error:
-                _fail(f"policy {name!r}: {error}")
-    names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
+    env_kwargs, names, labels, notes = check_arguments(args)  # every check before any file is opened
     out = Path(args.out)
     try:  # a read-only or impossible --out fails now, not after the episodes are computed
         out.mkdir(parents=True, exist_ok=True)
@@ -83,6 +162,8 @@ def evaluate(args: argparse.Namespace) -> dict:
         (out / ".writable").unlink()
     except OSError as error:
         _fail(f"cannot write --out {out}: {error}")
+    for note in notes:
+        print(f"note: {note}")
 
     results, traces, walls = {}, {}, {}
     for name in names:
@@ -91,15 +172,15 @@ def evaluate(args: argparse.Namespace) -> dict:
             policy, venv = load_policy(name, args.env, args.episodes, env_kwargs)
             metrics, trace = run_episodes(policy, venv, args.seed)
         except Exception as error:  # a model that fails to load: keep what was scored so far
-            write_episodes(out / "episodes.csv", results, args.seed)
+            write_episodes(out / PARTIAL, results, args.seed, labels)
             _fail(
                 f"policy {name!r} failed ({type(error).__name__}: {error}); the {len(results)} policies scored "
-                f"before it are in {out / 'episodes.csv'}"
+                f"before it are in {out / PARTIAL} (an earlier evaluation in {out} is left as it was)"
             )
         venv.close()
         walls[name] = time.perf_counter() - start
         results[name], traces[name] = metrics, trace
-        write_episodes(out / "episodes.csv", results, args.seed)  # as it goes
+        write_episodes(out / PARTIAL, results, args.seed, labels)  # as it goes
 
     reference = results[REFERENCE]["score"]
     summary = {
@@ -109,22 +190,53 @@ def evaluate(args: argparse.Namespace) -> dict:
         "env_kwargs": env_kwargs,
         "policies": {},
     }
+    if notes:
+        summary["notes"] = notes
     for name in names:
         entry = {metric: summarize(results[name][metric]) for metric in METRICS}
         entry["relative_score"] = summarize(results[name]["score"] / reference - 1.0)
         entry["wall_s"] = walls[name]
-        summary["policies"][_label(name)] = entry
+        summary["policies"][labels[name]] = entry
 
-    atomic_write_text(out / "summary.json", json.dumps(summary, indent=1))
     table = markdown_table(summary)
-    atomic_write_text(out / "summary.md", table + "\n")
+    write_outputs(out, summary, table, results, traces, labels, args)
     print(table)
-    if not args.no_plots:
-        plot(summary, {_label(n): traces[n] for n in names if args.trace is None or n in args.trace}, out)
     print(
         f"\nwrote {out}/episodes.csv, summary.json, summary.md" + ("" if args.no_plots else ", scores.png, traces.png")
     )
     return summary
+
+
+def write_outputs(out: Path, summary: dict, table: str, results: dict, traces: dict, labels: dict, args) -> None:
+    """Every output into a temporary file first, then all renamed into place (``summary.json``
+    last): a failure before the renames leaves an earlier evaluation in ``out`` whole."""
+    import os
+
+    from agents.checkpoints import fsync_directory
+
+    staged = {}
+
+    def stage(name: str) -> Path:
+        staged[name] = out / f".tmp-{os.getpid()}-{name}"
+        return staged[name]
+
+    try:
+        write_episodes(stage(EPISODES), results, args.seed, labels)
+        stage(SUMMARY_MD).write_text(table + "\n")
+        if not args.no_plots:
+            chosen = {labels[n]: traces[n] for n in results if args.trace is None or n in args.trace}
+            plot(summary, chosen, stage(SCORES_PNG), stage(TRACES_PNG))
+        stage(SUMMARY_JSON).write_text(json.dumps(summary, indent=1))
+        for path in staged.values():
+            with open(path, "rb+") as handle:
+                os.fsync(handle.fileno())
+        for name in [n for n in staged if n != SUMMARY_JSON] + [SUMMARY_JSON]:
+            os.replace(staged[name], out / name)
+    finally:
+        for path in staged.values():
+            path.unlink(missing_ok=True)
+    (out / PARTIAL).unlink(missing_ok=True)
+    fsync_directory(out)
 
 
 def check_model_file(path: Path) -> None:
@@ -144,7 +256,7 @@ def check_model_file(path: Path) -> None:
         raise ValueError(f"{path} is corrupt (the CRC of {bad} does not match)")
 
 
-def write_episodes(path: Path, results: dict, seed: int) -> None:
+def write_episodes(path: Path, results: dict, seed: int, labels: dict | None = None) -> None:
     """Every scored policy's per-episode metrics as CSV (written atomically)."""
     import io
 
@@ -156,7 +268,8 @@ def write_episodes(path: Path, results: dict, seed: int) -> None:
     writer.writerow(["policy", "seed", *METRICS])
     for name, metrics in results.items():
         for k in range(len(metrics["score"])):
-            writer.writerow([_label(name), seed + k, *(f"{metrics[m][k]:.8g}" for m in METRICS)])
+            label = labels[name] if labels else _label(name)
+            writer.writerow([label, seed + k, *(f"{metrics[m][k]:.8g}" for m in METRICS)])
     atomic_write_text(path, buffer.getvalue())
 
 
@@ -186,7 +299,7 @@ def markdown_table(summary: dict) -> str:
     return "\n".join(lines)
 
 
-def plot(summary: dict, traces: dict, out: Path) -> None:
+def plot(summary: dict, traces: dict, scores_path: Path, traces_path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -207,7 +320,7 @@ def plot(summary: dict, traces: dict, out: Path) -> None:
     ax.set_title(f"{summary['env']}: {summary['episodes']} episodes, 95% CI")
     ax.tick_params(axis="x", rotation=20)
     fig.tight_layout()
-    fig.savefig(out / "scores.png")
+    fig.savefig(scores_path, format="png")
     plt.close(fig)
 
     fig, axes = plt.subplots(2, 3, figsize=(13, 6), dpi=100, sharex=True)
@@ -221,7 +334,7 @@ def plot(summary: dict, traces: dict, out: Path) -> None:
         axes[1, axis].set_xlabel("t [s]")
     axes[0, 0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "traces.png")
+    fig.savefig(traces_path, format="png")
     plt.close(fig)
 
 

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from agents.rundir import CONFIG
 from baselines.residual import BASE_LAWS
 
 #: Baselines a residual agent can correct (the one name table; importing it loads no controller,
@@ -157,7 +158,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--force",
         action="store_true",
         help="start over in a run directory that holds a run: its run files (config, "
-        "checkpoints, evaluations, models, logs) are deleted first",
+        "checkpoints, evaluations, models, logs) are deleted first; a directory holding anything "
+        "else is refused",
     )
     return parser
 
@@ -175,7 +177,7 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
     """Check every setting before any work starts; return the run's config dict. ``recipe``
     (:func:`apply_recipe`'s) gives the hyperparameters that ``--hp`` does not."""
     from agents.config import RESIDUAL_ALPHA, check_hyperparameters, default_hyperparameters, parse_overrides
-    from agents.factory import check_env_id
+    from agents.factory import check_env_id, check_task_kwargs
 
     try:
         check_env_id(args.env)
@@ -185,11 +187,9 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
         _fail(str(error))
     if not isinstance(env_kwargs, dict):
         _fail(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
-    try:  # the task's own checks of its keyword arguments (cheap: no step is taken)
-        from riser_gym.envs.sb3 import make_sb3_vec_env
-
-        make_sb3_vec_env(args.env, 1, **env_kwargs).close()
-    except (ValueError, TypeError) as error:
+    try:
+        check_task_kwargs(args.env, env_kwargs)
+    except ValueError as error:
         _fail(f"--env-kwargs: {error}")
     if args.alpha is None:
         args.alpha = RESIDUAL_ALPHA[args.algo]
@@ -234,8 +234,13 @@ def validate(args: argparse.Namespace, recipe=None) -> dict:
     out = args.out or f"runs/{args.algo}{'-residual' if args.residual else ''}-{args.env}-s{args.seed}"
     if Path(out).exists() and not Path(out).is_dir():
         _fail(f"--out {out} is a file, not a directory")
-    if (Path(out) / "config.json").exists() and not args.force:
+    if (Path(out) / CONFIG).exists() and not args.force:
         _fail(f"{out} already holds a run: use --resume {out} to continue it, or --force to overwrite")
+    if args.force:
+        try:
+            check_force(Path(out))
+        except RunExists as error:
+            _fail(str(error))
     return {
         "algo": args.algo,
         "env": args.env,
@@ -310,40 +315,42 @@ def versions() -> dict:
     }
 
 
-#: What a run directory holds (``train``); ``--force`` deletes these and nothing else, so that a
-#: new run never inherits an old run's evaluations, best model or checkpoints.
-RUN_FILES = (
-    "config.json",
-    "evaluations.json",
-    "summary.json",
-    "best_model.zip",
-    "final_model.zip",
-    "best_vecnormalize.pkl",
-    "vecnormalize.pkl",
-)
-RUN_DIRS = ("checkpoints", "tb")
+def check_force(run_dir: Path) -> None:
+    """``--force`` may clear ``run_dir``: it holds nothing but a run's files, and any
+    ``config.json`` in it is a run's (or the run's marker is there); else :class:`RunExists`
+    naming what is in the way (nothing is deleted)."""
+    from agents import rundir
 
-
-def clear_run(run_dir: Path) -> None:
-    """Delete a previous run's files from ``run_dir`` (only those :data:`RUN_FILES`, :data:`RUN_DIRS`)."""
-    import shutil
-
-    for name in RUN_FILES:
-        (run_dir / name).unlink(missing_ok=True)
-    for name in RUN_DIRS:
-        if (run_dir / name).is_dir():
-            shutil.rmtree(run_dir / name)
+    if not run_dir.is_dir():
+        return
+    foreign = rundir.foreign_entries(run_dir)
+    if foreign:
+        more = f" (and {len(foreign) - 1} more)" if len(foreign) > 1 else ""
+        raise RunExists(
+            f"--force: {run_dir} holds {foreign[0]}{more}, which no run of this project wrote: refusing to "
+            "delete it (choose another --out, or move it away)"
+        )
+    if (run_dir / CONFIG).exists() and not rundir.is_run_directory(run_dir):
+        try:
+            rundir.read_run_config(run_dir)
+            why = ""
+        except (ValueError, OSError) as error:
+            why = f" ({error})"
+        raise RunExists(f"--force: {run_dir / CONFIG} is not the config of a riser-gym run{why}: refusing to delete it")
 
 
 def is_finished(run_dir: Path, config: dict) -> bool:
     """The run trained its whole budget: ``summary.json`` (written last) says so."""
+    from agents.rundir import FINAL_MODEL, SUMMARY
+
     try:
-        summary = json.loads((run_dir / "summary.json").read_text())
+        summary = json.loads((run_dir / SUMMARY).read_text())
     except (OSError, ValueError):
         return False
-    return (run_dir / "final_model.zip").is_file() and summary.get("timesteps", -1) >= config["timesteps"] - (
-        config["n_envs"] - 1
-    )
+    steps = summary.get("timesteps") if isinstance(summary, dict) else None
+    if not isinstance(steps, int) or isinstance(steps, bool):
+        return False  # a damaged summary: the run is resumed from its checkpoints
+    return (run_dir / FINAL_MODEL).is_file() and steps >= config["timesteps"] - (config["n_envs"] - 1)
 
 
 class StopRequest:
@@ -412,18 +419,23 @@ def build(config: dict):
 def _restore(config: dict, run_dir: Path, checkpoint, venv):
     import pickle
 
+    from agents import rundir
     from agents.callbacks import set_random_state
     from agents.checkpoints import set_env_state
     from agents.factory import algorithm_class
 
     model = algorithm_class(config["algo"]).load(
-        checkpoint.part("model.zip"), env=venv, device="cpu", tensorboard_log=str(run_dir / "tb"), force_reset=False
+        checkpoint.part(rundir.CHECKPOINT_MODEL),
+        env=venv,
+        device="cpu",
+        tensorboard_log=str(run_dir / rundir.TENSORBOARD),
+        force_reset=False,
     )
-    if checkpoint.has("replay_buffer.pkl"):
-        model.load_replay_buffer(checkpoint.part("replay_buffer.pkl"))
-    set_env_state(venv, pickle.loads(checkpoint.part("env.pkl").read_bytes()))
-    set_random_state(model, pickle.loads(checkpoint.part("random.pkl").read_bytes()))
-    return model, json.loads(checkpoint.part("evaluations.json").read_text())
+    if checkpoint.has(rundir.CHECKPOINT_REPLAY_BUFFER):
+        model.load_replay_buffer(checkpoint.part(rundir.CHECKPOINT_REPLAY_BUFFER))
+    set_env_state(venv, pickle.loads(checkpoint.part(rundir.CHECKPOINT_ENV).read_bytes()))
+    set_random_state(model, pickle.loads(checkpoint.part(rundir.CHECKPOINT_RANDOM).read_bytes()))
+    return model, json.loads(checkpoint.part(rundir.CHECKPOINT_EVALUATIONS).read_text())
 
 
 def train(config: dict, resume: bool = False, force: bool = False, built: tuple | None = None) -> Path:
@@ -436,7 +448,7 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
     as it is."""
     from stable_baselines3.common.vec_env import unwrap_vec_normalize
 
-    from agents import checkpoints
+    from agents import checkpoints, rundir
     from agents.callbacks import RunCallback, atomic_model_save
 
     run_dir = Path(config["out"])
@@ -444,21 +456,27 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
     run_dir.mkdir(parents=True, exist_ok=True)
     with checkpoints.run_lock(run_dir):
         history: list[dict] = []
+        for path in rundir.remove_stale_temporaries(run_dir):
+            print(f"removed {path.name}, left by a process that is gone")
         if not resume:
-            if (run_dir / "config.json").exists():
-                if not force:
-                    raise RunExists(
-                        f"{run_dir} already holds a run: use --resume {run_dir} to continue it, or --force to overwrite"
-                    )
-                clear_run(run_dir)
+            if (run_dir / CONFIG).exists() and not force:
+                raise RunExists(
+                    f"{run_dir} already holds a run: use --resume {run_dir} to continue it, or --force to overwrite"
+                )
+            if force:
+                check_force(run_dir)  # again, under the lock
+                rundir.clear_run(run_dir)
+            rundir.write_marker(run_dir)
             config = {**config, "versions": versions(), "command": " ".join(sys.argv)}
-            checkpoints.atomic_write_text(run_dir / "config.json", json.dumps(config, indent=1))
+            checkpoints.atomic_write_text(run_dir / CONFIG, json.dumps(config, indent=1))
         elif is_finished(run_dir, config):
-            summary = json.loads((run_dir / "summary.json").read_text())
+            summary = json.loads((run_dir / rundir.SUMMARY).read_text())
             print(f"{run_dir} finished training ({summary['timesteps']} steps): nothing to do")
             return run_dir
         else:
-            checkpoint, incomplete = checkpoints.newest_complete(run_dir / "checkpoints")
+            checkpoint, incomplete = checkpoints.newest_complete(
+                run_dir / rundir.CHECKPOINTS, required=rundir.CHECKPOINT_PARTS
+            )
             for path, reason in incomplete:
                 print(f"setting aside {path.name}: {reason}")
             checkpoints.set_aside([path for path, _ in incomplete])
@@ -529,7 +547,7 @@ def resume_config(args: argparse.Namespace, argv: list[str] | None) -> dict:
     """The stored config of the run in ``--resume``; a flag that contradicts it is refused
     (a resumed run keeps every setting it started with)."""
     from agents.config import parse_overrides
-    from agents.factory import read_run_config
+    from agents.rundir import read_run_config
 
     config = read_run_config(args.resume)
     conflicts = []

@@ -21,14 +21,25 @@ from riser_gym.params import RiserParams
 __all__ = ["DomainRandomization", "EpisodeDraw"]
 
 
-def _interval(name: str, bounds, positive: bool = False) -> tuple[float, float]:
+#: The allowed ranges of :class:`DomainRandomization`'s fields, far beyond any sensible task: a
+#: scale of the stiffness shrinks the simulator's step (and the speed) with its square root, and
+#: every mode is a frequency search at each reset, so both are bounded.
+MAX_SCALE = 100.0
+MAX_CURRENT_SPEED = 10.0  # [m/s]
+MAX_AMPLITUDE = 1.0e3  # [m], of the initial shape's offset and mode amplitudes
+MAX_MODES = 100
+
+
+def _interval(name: str, bounds, positive: bool = False, bound: float = MAX_AMPLITUDE) -> tuple[float, float]:
     try:
         low, high = (float(b) for b in bounds)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ValueError(f"DomainRandomization.{name} must be a (low, high) pair, got {bounds!r}") from None
-    if not (math.isfinite(low) and math.isfinite(high)) or low > high or (positive and low <= 0):
-        kind = "positive " if positive else ""
-        raise ValueError(f"DomainRandomization.{name} must be a finite {kind}(low, high), low <= high, got {bounds!r}")
+    lowest = 0.0 if positive else -bound
+    finite = math.isfinite(low) and math.isfinite(high)
+    if not finite or low > high or (positive and low <= 0) or low < lowest or high > bound:
+        kind = f"in (0, {bound:g}]" if positive else f"in [{lowest:g}, {bound:g}]"
+        raise ValueError(f"DomainRandomization.{name} must be a (low, high) pair {kind}, low <= high, got {bounds!r}")
     return (low, high)
 
 
@@ -63,6 +74,10 @@ class DomainRandomization:
             transverse modes 2..``n_transverse_modes`` on p and q.
         axial_mode_amplitude: likewise for the axial modes 2..``n_axial_modes`` on r.
 
+    Every range is a finite ``(low, high)`` pair: scales in ``(0, 100]`` (``[-100, 100]`` for
+    the disturbance's mean and amplitude scales), ``current_speed`` in ``[0, 10]`` m/s, offsets and amplitudes in
+    ``[-1000, 1000]`` m; ``n_transverse_modes`` and ``n_axial_modes`` in ``[1, 100]``.
+
     The first (vessel-swing) linear mode of each direction is within 0.33 % of the straight
     line ``s / l`` on the nominal plant (0.41 % at the lightest vessel of the ranges); the line
     stands in for it, so that the paper's initial shape is exactly in the family.
@@ -96,9 +111,15 @@ class DomainRandomization:
         for name in self.__dataclass_fields__:
             if name.startswith("n_"):
                 value = getattr(self, name)
-                check_integer(f"DomainRandomization.{name}", value, 1)
+                check_integer(f"DomainRandomization.{name}", value, 1, MAX_MODES)
                 continue
-            bounds = _interval(name, getattr(self, name), positive=name in self._POSITIVE)
+            if name.endswith("_scale"):
+                bound = MAX_SCALE
+            elif name == "current_speed":
+                bound = MAX_CURRENT_SPEED
+            else:
+                bound = MAX_AMPLITUDE
+            bounds = _interval(name, getattr(self, name), positive=name in self._POSITIVE, bound=bound)
             object.__setattr__(self, name, bounds)
         if self.current_speed[0] < 0:
             raise ValueError(f"DomainRandomization.current_speed must be >= 0, got {self.current_speed}")

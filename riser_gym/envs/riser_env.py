@@ -39,7 +39,7 @@ class RiserVesselEnv(gym.Env):
     ## Action Space
     ``Box(-1, 1, (3,), float32)``: the forces ``u, v, w`` on the vessel divided by
     ``force_limits`` (default ``(1e7, 1e7, 2e6)`` N, see :class:`riser_gym.ForceLimits`).
-    Actions outside ``[-1, 1]`` are clipped; non-finite actions raise ``ValueError``.
+    Actions outside ``[-1, 1]`` are clipped; non-finite or complex actions raise ``ValueError``.
     The force is held over the control period.
 
     ## Observation Space
@@ -87,7 +87,10 @@ class RiserVesselEnv(gym.Env):
     ``terminated`` when the state becomes non-finite or any node is further than
     ``displacement_limit`` (50 m) from rest in any direction; ``info["termination_code"]``
     is then 2 or 1 (else 0; ``riser_gym.envs.task.TERMINATION_REASONS``: ``"non_finite_state"``,
-    ``"displacement_limit"``); every info value is numeric, so vectorised clients can batch it. The terminating
+    ``"displacement_limit"``); every info value is numeric, so vectorised clients can batch it, and finite:
+    after a non-finite state, whose values are lost, ``mean_square_displacement`` is reported
+    as ``displacement_limit^2``, ``max_displacement`` as the limit and the top's displacement
+    and slope as 0. The terminating
     step's displacement cost is that of the limit, ``displacement_weight * displacement_limit^2``
     (25 by default), and its ``termination_cost`` charges the same for every step left to the
     time limit (``horizon_steps``, default 1000): a crash at step ``k`` costs at least

@@ -83,10 +83,23 @@ TERMINATION_REASONS = {code: reason for reason, code in TERMINATION_CODES.items(
 OBSERVATION_BOUND = 100.0
 
 
-def _number(name: str, value, *, low: float = 0.0, strict: bool = True, integer: bool = False):
+#: The allowed ranges of :class:`TaskConfig`'s numbers, far beyond any sensible task and small
+#: enough that no cost, array size or step count can overflow: the largest cost of an episode,
+#: ``displacement_weight * displacement_limit**2 * horizon_steps``, stays below 1e24.
+MAX_CONTROL_DT = 10.0  # [s]
+MAX_ELEMENTS = 10_000
+MAX_OBSERVATION_WINDOW = 10_000
+MAX_EPISODE_LENGTH = 10**9  # [steps], also of horizon_steps
+MAX_DISPLACEMENT_LIMIT = 1.0e4  # [m], ten riser lengths
+MAX_WEIGHT = 1.0e6  # of each cost weight
+MAX_NOISE = 1.0e3  # [m] and [rad], of each sensor noise's standard deviation
+MAX_FORCE_LIMIT = 1.0e12  # [N]
+
+
+def _number(name: str, value, *, low: float = 0.0, high: float, strict: bool = True, integer: bool = False):
     if integer:
-        return check_integer(name, value, math.floor(low) + 1 if strict else math.ceil(low))
-    return check_number(name, value, low, low_open=strict)
+        return check_integer(name, value, math.floor(low) + 1 if strict else math.ceil(low), int(high))
+    return check_number(name, value, low, high, low_open=strict)
 
 
 @dataclass(frozen=True)
@@ -130,6 +143,12 @@ class TaskConfig:
             parameter, not read from the time limit, so that every front end charges alike (the
             single env cannot see the ``TimeLimit`` that ``gym.make`` wraps around it): with
             another ``max_episode_steps``, pass the same ``horizon_steps``.
+
+    Every number has a finite range (a ``ValueError`` names the parameter and the range):
+    ``control_dt`` in (0, 10] s, ``n_elements`` in [4, 10000], ``observation_window`` in
+    [1, 10000], ``max_episode_steps`` and ``horizon_steps`` in [1, 1e9], ``displacement_limit``
+    in (0, 1e4] m, each weight in [0, 1e6], each noise in [0, 1e3], each force limit in
+    (0, 1e12] N; so no cost, size or step count can overflow.
     """
 
     control_dt: float = 0.1
@@ -151,19 +170,20 @@ class TaskConfig:
     scales: ObservationScales = field(default_factory=ObservationScales)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "control_dt", _number("control_dt", self.control_dt))
-        object.__setattr__(
-            self, "n_elements", _number("n_elements", self.n_elements, low=4, strict=False, integer=True)
-        )
+        object.__setattr__(self, "control_dt", _number("control_dt", self.control_dt, high=MAX_CONTROL_DT))
+        n_elements = _number("n_elements", self.n_elements, low=4, high=MAX_ELEMENTS, strict=False, integer=True)
+        object.__setattr__(self, "n_elements", n_elements)
         object.__setattr__(
             self, "domain_randomization", check_boolean("domain_randomization", self.domain_randomization)
         )
         for name in ("displacement_noise", "slope_noise"):
-            object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
-        object.__setattr__(self, "observation_window", check_integer("observation_window", self.observation_window, 1))
+            object.__setattr__(self, name, _number(name, getattr(self, name), high=MAX_NOISE, strict=False))
+        window = check_integer("observation_window", self.observation_window, 1, MAX_OBSERVATION_WINDOW)
+        object.__setattr__(self, "observation_window", window)
         for name in ("displacement_weight", "effort_weight", "rate_weight"):
-            object.__setattr__(self, name, _number(name, getattr(self, name), strict=False))
-        object.__setattr__(self, "displacement_limit", _number("displacement_limit", self.displacement_limit))
+            object.__setattr__(self, name, _number(name, getattr(self, name), high=MAX_WEIGHT, strict=False))
+        limit = _number("displacement_limit", self.displacement_limit, high=MAX_DISPLACEMENT_LIMIT)
+        object.__setattr__(self, "displacement_limit", limit)
         for name, value in (
             ("vessel_disturbance", self.vessel_disturbance),
             ("distributed_load", self.distributed_load),
@@ -175,7 +195,9 @@ class TaskConfig:
         limits = tuple(self.force_limits) if isinstance(self.force_limits, (list, tuple)) else ()
         if len(limits) != 3:
             raise ValueError(f"force_limits must be three numbers (u, v, w) [N], got {self.force_limits!r}")
-        object.__setattr__(self, "force_limits", tuple(_number("force_limits", f) for f in limits))
+        object.__setattr__(
+            self, "force_limits", tuple(_number("force_limits", f, high=MAX_FORCE_LIMIT) for f in limits)
+        )
         for name, kind in (("randomization", DomainRandomization), ("scales", ObservationScales)):
             value = getattr(self, name)
             if isinstance(value, dict):  # JSON-safe kwargs: a dict of the dataclass's fields
@@ -187,12 +209,10 @@ class TaskConfig:
             if not isinstance(value, kind):
                 raise ValueError(f"{name} must be {kind.__name__} or a dict of its fields, got {value!r}")
             object.__setattr__(self, name, value)
-        if self.max_episode_steps is not None:
-            steps = _number("max_episode_steps", self.max_episode_steps, low=1, strict=False, integer=True)
-            object.__setattr__(self, "max_episode_steps", steps)
-        if self.horizon_steps is not None:
-            steps = _number("horizon_steps", self.horizon_steps, low=1, strict=False, integer=True)
-            object.__setattr__(self, "horizon_steps", steps)
+        for name in ("max_episode_steps", "horizon_steps"):
+            if getattr(self, name) is not None:
+                steps = _number(name, getattr(self, name), low=1, high=MAX_EPISODE_LENGTH, strict=False, integer=True)
+                object.__setattr__(self, name, steps)
 
     @property
     def horizon(self) -> int:
@@ -342,6 +362,8 @@ class RiserTask:
             ``(observation (k, 12) float32, info dict of (k, ...) arrays)`` for the ``k`` ids.
         """
         ids = np.asarray(ids, dtype=np.int64)
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
         options = dict(options or {})
         unknown = set(options) - {"displacement", "velocity"}
         if unknown:
@@ -397,7 +419,10 @@ class RiserTask:
         return observation, info
 
     def check_action(self, action) -> np.ndarray:
-        """The ``(num_envs, 3)`` float action, refusing wrong shapes and non-finite values."""
+        """The ``(num_envs, 3)`` float action, refusing wrong shapes, complex and non-finite values
+        (a complex action would otherwise be cut to its real part, silently)."""
+        if np.iscomplexobj(action) or (isinstance(action, (list, tuple)) and np.iscomplexobj(np.asarray(action))):
+            raise ValueError(f"action must be real, got a complex {np.asarray(action).dtype} array")
         arr = np.asarray(action, dtype=float)
         if arr.shape != (self.num_envs, 3):
             if self.num_envs == 1 and arr.shape == (3,):
@@ -408,6 +433,18 @@ class RiserTask:
         if not np.isfinite(arr).all():
             raise ValueError(f"action must be finite, got {action!r}")
         return arr
+
+    def _finite_crash_info(self, finite: np.ndarray, mean_square, max_abs, top):
+        """``info``'s state entries of a non-finite crash, made finite: the riser's state is gone,
+        so its mean-square displacement is reported as the limit's square, its largest
+        displacement as the limit, and the top's displacement and slope as 0 (every info value
+        stays a finite number, whatever the client sums or batches)."""
+        limit = self.config.displacement_limit
+        lost = ~finite
+        mean_square = np.where(lost, limit**2, mean_square)
+        max_abs = np.where(lost, limit, max_abs)
+        top = np.where(lost[:, None] | ~np.isfinite(top), 0.0, top)
+        return mean_square, max_abs, top
 
     def step(self, action, rngs: Sequence[np.random.Generator], skip=None):
         """Advance every env one control period under ``action`` (``(num_envs, 3)``).
@@ -440,7 +477,7 @@ class RiserTask:
             # the limit's cost for this step (capped: a blow-up within one period is no worse
             # than reaching the limit) and for every step left to the time limit
             displacement_cost = np.where(terminated, self._limit_cost, displacement_cost)
-            mean_square = np.where(finite, mean_square, np.nan)
+            mean_square, max_abs, top = self._finite_crash_info(finite, mean_square, max_abs, top)
             remaining = np.maximum(config.horizon - self.elapsed_steps, 0)
             termination_cost = np.where(terminated, self._limit_cost * remaining, 0.0)
         reward = -(displacement_cost + effort_cost + rate_cost + termination_cost)

@@ -107,6 +107,8 @@ class RiserVesselVectorEnv(VectorEnv):
     def reset(self, *, seed=None, options: dict | None = None):
         """Reset every env, or those of ``options["reset_mask"]`` (the others keep their last
         observation, as in ``SyncVectorEnv``); ``seed`` as in ``SyncVectorEnv``."""
+        if options is not None and not isinstance(options, dict):
+            raise ValueError(f"options must be a dict or None, got {type(options).__name__}")
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
         if mask is None:

@@ -258,7 +258,7 @@ def test_an_atomic_write_cut_short_leaves_the_old_file(tmp_path):
         (["--residual", "--action-scale", "0.5"], "--action-scale needs --no-residual"),
         (["--algo", "td3", "--hp", "policy_delay=0"], "--hp policy_delay must be an integer >= 1 for td3"),
         (["--algo", "td3", "--hp", "target_policy_noise=-0.1"], "--hp target_policy_noise must be a finite"),
-        (["--env-kwargs", '{"n_elements": 3}'], "n_elements must be an integer >= 4, got 3"),
+        (["--env-kwargs", '{"n_elements": 3}'], "n_elements must be an integer in [4, 10000], got 3"),
         (["--env-kwargs", '{"nosuch": 1}'], "unexpected keyword argument 'nosuch'"),
     ],
 )
@@ -303,8 +303,8 @@ def test_evaluate_refuses_a_corrupt_model_first_and_keeps_what_it_scored(uninter
         evaluate.main(["--policies", "zero", str(corrupt), "--episodes", "2", "--out", str(out), "--no-plots"])
     err = capsys.readouterr().err
     assert "policy" in err and "failed" in err and "1 policies scored before it" in err
-    rows = (out / "episodes.csv").read_text().strip().splitlines()
-    assert len(rows) == 3 and rows[1].startswith("zero,")
+    rows = (out / evaluate.PARTIAL).read_text().strip().splitlines()  # an earlier evaluation is never overwritten
+    assert len(rows) == 3 and rows[1].startswith("zero,") and not (out / "episodes.csv").exists()
     with pytest.raises(SystemExit):  # an unwritable --out fails before the episodes
-        evaluate.main(["--policies", "zero", "--episodes", "2", "--out", str(out / "episodes.csv" / "x")])
+        evaluate.main(["--policies", "zero", "--episodes", "2", "--out", str(out / evaluate.PARTIAL / "x")])
     assert "cannot write --out" in capsys.readouterr().err

@@ -129,7 +129,7 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
         ({"_test_fault": ["ppo"]}, "unknown key '_test_fault'"),
         ({"grid": {"algo": ["ppo"], "hp.gamma": [2.0]}}, "--hp gamma must be in (0, 1]"),
         ({"grid": {"algo": ["ppo"], "hp.net_arch": [[-1]]}}, "--hp net_arch must be one or more layer sizes"),
-        ({"train": {"env_kwargs": {"n_elements": 3}}}, "n_elements must be an integer >= 4"),
+        ({"train": {"env_kwargs": {"n_elements": 3}}}, "n_elements must be an integer in [4, 10000]"),
     ],
 )
 def test_bad_sweep_files_fail_before_any_work(tmp_path, change, message):
