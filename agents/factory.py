@@ -73,6 +73,9 @@ def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:
 
     if not isinstance(env_kwargs, dict):
         raise ValueError(f"env kwargs must be a JSON object, got {json.dumps(env_kwargs)}")
+    key = (env_id, json.dumps(env_kwargs, sort_keys=True, default=repr))
+    if key in _CHECKED_TASK_KWARGS:  # a sweep checks the same kwargs for each of its trials
+        return
     try:
         venv = make_sb3_vec_env(env_id, 1, **env_kwargs)
     except TypeError as error:  # an unknown keyword
@@ -88,6 +91,11 @@ def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:
         ) from None
     finally:
         venv.close()
+    _CHECKED_TASK_KWARGS.add(key)
+
+
+#: ``(env id, kwargs as JSON)`` that :func:`check_task_kwargs` passed in this process.
+_CHECKED_TASK_KWARGS: set[tuple[str, str]] = set()
 
 
 def make_vec_env(

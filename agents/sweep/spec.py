@@ -51,12 +51,30 @@ def load_spec(path: str | Path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise SpecError(f"no sweep file {path}")
-    spec = yaml.safe_load(path.read_text())
+    try:
+        spec = yaml.safe_load(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise SpecError(f"{path}: not a sweep file (not UTF-8 text)") from None
+    except yaml.YAMLError as error:
+        where = getattr(error, "problem_mark", None)
+        at = f" at line {where.line + 1}, column {where.column + 1}" if where is not None else ""
+        problem = getattr(error, "problem", None) or type(error).__name__
+        raise SpecError(f"{path}: not valid YAML{at} ({problem})") from None
     if not isinstance(spec, dict):
         raise SpecError(f"{path}: a sweep file is a mapping, got {type(spec).__name__}")
     spec.setdefault("name", path.stem)
     check_spec(spec)
     return spec
+
+
+def check_name(where: str, name) -> str:
+    """A sweep's or a trial's name: one directory's name, which stays inside its folder (letters,
+    digits, '_', '-', '.', '+', and not only dots: no '..', no separator, not absolute)."""
+    if not isinstance(name, str) or not re.fullmatch(r"[\w.+-]+", name) or set(name) == {"."}:
+        raise SpecError(
+            f"{where} must be a directory name of letters, digits, '_', '-', '+', '.' (not only dots), got {name!r}"
+        )
+    return name
 
 
 def _check_keys(where: str, mapping, allowed: set[str], hp_allowed: bool = False) -> None:
@@ -73,8 +91,7 @@ def check_spec(spec: dict) -> None:
     """Structural checks; the values themselves are checked by ``train.py``'s parser in
     :func:`expand_trials`, before any work starts."""
     _check_keys("sweep file", spec, SPEC_KEYS)
-    if not re.fullmatch(r"[\w.-]+", str(spec["name"])):
-        raise SpecError(f"name must be letters, digits, '_', '-', '.', got {spec['name']!r}")
+    check_name("name", spec["name"])
     grid = spec.get("grid", {})
     _check_keys("grid", grid, TRAIN_KEYS - {"env_kwargs"}, hp_allowed=True)
     for key, values in grid.items():

@@ -8,7 +8,10 @@ import re
 import sys
 from pathlib import Path
 
-from agents.sweep.spec import SpecError
+from agents.sweep.spec import SpecError, check_name
+
+#: The trial's settings, written into its directory when it starts (:func:`check_existing`).
+TRIAL_FILE = "trial.json"
 
 
 def _format_value(value) -> str:
@@ -64,12 +67,21 @@ def _tuned_for(spec: dict, train: dict, tuned_entries: list[dict]) -> dict | Non
 
 def _read_tuned(spec: dict) -> list[dict]:
     """The best configs of a search (``tuned:``, a path relative to the current directory)."""
+    from agents.rundir import RunConfigError, read_json
+
     if "tuned" not in spec:
         return []
-    path = Path(spec["tuned"]).resolve()
+    path = Path(str(spec["tuned"])).resolve()
     if not path.is_file():
         raise SpecError(f"tuned: no file {path} (write it with `python sweep.py <search file>`)")
-    return json.loads(path.read_text())["best"]
+    try:
+        document = read_json(path, "a search's best configs (JSON)")
+    except RunConfigError as error:
+        raise SpecError(f"tuned: {error}") from None
+    best = document.get("best") if isinstance(document, dict) else None
+    if not isinstance(best, list) or not all(isinstance(e, dict) and isinstance(e.get("params"), dict) for e in best):
+        raise SpecError(f"tuned: {path}: field 'best' must be a list of objects with 'params', as sweep.py writes it")
+    return best
 
 
 def train_argv(train: dict, hp: dict, out: Path) -> list[str]:
@@ -109,27 +121,131 @@ def evaluate_argv(trial: dict) -> list[str]:
     return [*argv, "--no-plots"] if ev["no_plots"] else argv
 
 
-def _validate_train(train: dict, hp: dict, name: str) -> None:
-    """Parse the trial's command with ``train.py``'s own parser and checks (no work done)."""
+_NOWHERE = Path("/nonexistent/never")
+#: Entries of a run's config.json that do not describe what it trains (where it is, how it was
+#: started and with what packages): not compared with a trial's settings.
+_INCIDENTAL = ("out", "progress_bar", "versions", "command")
+
+
+def _validate_train(train: dict, hp: dict, name: str) -> dict:
+    """Parse the trial's command with ``train.py``'s own parser and checks (no work done);
+    return the run config the command would write (without its directory)."""
     import contextlib
     import io
 
     from agents.cli import train as train_script
 
     stderr = io.StringIO()
+    argv = train_argv(train, hp, _NOWHERE)
     try:
         with contextlib.redirect_stderr(stderr):
-            args = train_script.parse_args(train_argv(train, hp, Path("/nonexistent/never")))
-            train_script.validate(args)
+            args = train_script.parse_args(argv)
+            config = train_script.validate(args, train_script.apply_recipe(args, argv) if args.recipe else None)
     except SystemExit:
         message = stderr.getvalue().strip().splitlines()
         raise SpecError(f"trial {name}: {message[-1] if message else 'invalid train settings'}") from None
+    return config
+
+
+def _validate_evaluate(trial: dict) -> None:
+    """The trial's ``evaluate:`` settings, checked as ``evaluate.py`` checks them (before Ray)."""
+    from agents.cli.evaluate import MAX_EPISODES, MAX_SEED
+    from agents.factory import POLICY_NAMES, check_task_kwargs
+
+    name, ev = trial["name"], trial["evaluate"]
+    policies = ev["policies"]
+    if not isinstance(policies, list) or not all(isinstance(p, str) for p in policies):
+        raise SpecError(f"trial {name}: evaluate.policies must be a list of policy names, got {policies!r}")
+    for policy in policies:
+        if policy not in POLICY_NAMES and not Path(policy).exists():
+            raise SpecError(
+                f"trial {name}: evaluate.policies: {policy!r} is neither a baseline "
+                f"({', '.join(sorted(POLICY_NAMES))}) nor an existing run"
+            )
+    episodes, seed = ev["episodes"], ev["seed"]
+    if not (isinstance(episodes, int) and not isinstance(episodes, bool) and 2 <= episodes <= MAX_EPISODES):
+        raise SpecError(f"trial {name}: evaluate.episodes must be an integer in [2, {MAX_EPISODES}], got {episodes!r}")
+    if not (isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED - episodes + 1):
+        raise SpecError(
+            f"trial {name}: evaluate.seed must be an integer in [0, {MAX_SEED - episodes + 1}], got {seed!r}"
+        )
+    if not isinstance(ev["no_plots"], bool):
+        raise SpecError(f"trial {name}: evaluate.no_plots must be true or false, got {ev['no_plots']!r}")
+    try:
+        check_task_kwargs(trial["train"]["env"], ev["env_kwargs"])
+    except ValueError as error:
+        raise SpecError(f"trial {name}: evaluate.env_kwargs: {error}") from None
+
+
+def _plain(value):
+    """``value`` as JSON would give it back (tuples as lists), for comparing with a file."""
+    return json.loads(json.dumps(value, sort_keys=True))
+
+
+def _differences(here: dict, recorded: dict, prefix: str = "") -> list[str]:
+    """The settings where ``here`` (the sweep file's) and ``recorded`` (a trial's files) differ."""
+    found = []
+    for key in sorted(set(here) | set(recorded), key=str):
+        mine, theirs = here.get(key, "<absent>"), recorded.get(key, "<absent>")
+        if isinstance(mine, dict) and isinstance(theirs, dict):
+            found += _differences(mine, theirs, f"{prefix}{key}.")
+        elif mine != theirs:
+            found.append(f"{prefix}{key} {json.dumps(mine)} here, {json.dumps(theirs)} recorded")
+    return found
+
+
+#: The parts of a trial that its ``trial.json`` records and a rerun must match.
+TRIAL_SETTINGS = ("params", "train", "hp", "evaluate", "tuned")
+
+
+def check_existing(trial: dict, config: dict) -> None:
+    """A trial directory that already holds files is reused only if they record this trial's
+    settings: its ``trial.json`` the same settings (:data:`TRIAL_SETTINGS`), its ``config.json``
+    (a train.py run there, the sweep's or not) the run config this trial's command writes
+    (``config``); otherwise a :class:`SpecError` naming the trial and the settings that differ."""
+    from agents.rundir import CONFIG, RunConfigError, read_json, read_run_config
+
+    run_dir, name = Path(trial["dir"]), trial["name"]
+    record = run_dir / TRIAL_FILE
+    if record.is_file():
+        try:
+            recorded = read_json(record, "a trial's record (JSON)")
+        except RunConfigError as error:
+            raise SpecError(f"trial {name}: {error}") from None
+        if not isinstance(recorded, dict) or not all(
+            isinstance(recorded.get(k, {}), (dict, type(None))) for k in TRIAL_SETTINGS
+        ):
+            raise SpecError(
+                f"trial {name}: {record} is not a trial's record (an object of {', '.join(TRIAL_SETTINGS)})"
+            )
+        here = _plain({k: trial[k] for k in TRIAL_SETTINGS})
+        differ = _differences(here, {k: recorded.get(k, "<absent>") for k in TRIAL_SETTINGS})
+        if differ:
+            raise SpecError(
+                f"trial {name}: {run_dir} holds a trial of other settings ({'; '.join(differ[:3])}"
+                f"{'; ...' if len(differ) > 3 else ''}): use another out, or delete that trial's directory"
+            )
+    if (run_dir / CONFIG).is_file():
+        try:
+            recorded = read_run_config(run_dir)
+        except RunConfigError as error:
+            raise SpecError(f"trial {name}: {error}") from None
+        here = _plain({k: v for k, v in config.items() if k not in _INCIDENTAL})
+        # a field that a run of an older train.py lacks had its default then: not compared
+        theirs = {k: recorded[k] for k in here if k in recorded}
+        here = {k: v for k, v in here.items() if k in theirs}
+        differ = _differences(here, _plain(theirs))
+        if differ:
+            raise SpecError(
+                f"trial {name}: {run_dir / CONFIG} is a run of other settings than the trial's "
+                f"({'; '.join(differ[:3])}{'; ...' if len(differ) > 3 else ''}): use another out, or move that run away"
+            )
 
 
 def make_trial(spec: dict, params: dict, sweep_out: Path, tuned: dict | None = None, name: str | None = None) -> dict:
     """One trial: its name, directory, train settings, hyperparameters and evaluation."""
     train, hp = _resolve_train(spec, params, tuned)
-    name = name or trial_name(params)
+    name = check_name("trial name", name or trial_name(params))
     ev = {"policies": ["zero", "pd", "sgn", "adaptive"], "episodes": 20, "seed": 20_000, "no_plots": False}
     ev.update(spec.get("evaluate", {}))
     ev.setdefault("env_kwargs", train.get("env_kwargs", {}))  # the agent's own task, for a fair comparison
@@ -164,7 +280,9 @@ def expand_trials(spec: dict, out: str | Path | None = None, validate: bool = Tr
         raise SpecError(f"trial names collide: {sorted(n for n in names if names.count(n) > 1)}")
     if validate:
         for trial in trials:
-            _validate_train(trial["train"], trial["hp"], trial["name"])
+            config = _validate_train(trial["train"], trial["hp"], trial["name"])
+            _validate_evaluate(trial)
+            check_existing(trial, config)
             if trial["evaluate"]["seed"] < 10_000:
                 print(
                     f"sweep: warning: trial {trial['name']} evaluates on seeds from {trial['evaluate']['seed']}, "

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from agents.sweep.runner import _error_text, init_ray, run_trial
 from agents.sweep.summary import trial_row, write_summary
-from agents.sweep.trials import _validate_train, make_trial, sweep_out_dir, trial_name
+from agents.sweep.trials import _validate_evaluate, _validate_train, make_trial, sweep_out_dir, trial_name
 
 
 def _tune_space(spec: dict) -> dict:
@@ -72,6 +72,7 @@ def run_search(
         config.update({k: _first(d) for k, d in search["space"].items()})
         trial = _search_trial(spec, config, sweep_out)
         _validate_train(trial["train"], trial["hp"], trial["name"])
+        _validate_evaluate(trial)
     started = init_ray(address, num_cpus)
     ray_opts = spec.get("ray", {})
     trainable = tune.with_resources(

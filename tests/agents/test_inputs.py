@@ -344,3 +344,182 @@ def test_5_a_non_finite_crash_leaves_no_nan_in_info():
     limit = env.config.displacement_limit
     assert info["mean_square_displacement"] == limit**2 and info["max_displacement"] == limit
     assert np.isfinite(reward)
+
+
+# ---------------------------------------------------------------------------------------------
+# 6. evaluate.py
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("inputs") / "ref"
+    done = _run("train.py", *TINY, "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def _files(folder: Path) -> dict:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
+
+
+def test_6_bad_seeds_and_kwargs_fail_before_an_earlier_evaluation_is_touched(tmp_path):
+    out = tmp_path / "eval"
+    common = ["--policies", "zero", "--episodes", "2", "--env-kwargs", '{"max_episode_steps": 20}', "--no-plots"]
+    assert _run("evaluate.py", *common, "--out", str(out)).returncode == 0
+    before = _files(out)
+    assert set(before) == {"episodes.csv", "summary.json", "summary.md"}
+    for bad, message in (
+        (["--seed", "-1"], "--seed must be in [0, "),
+        (["--seed", str(2**32)], "--seed must be in [0, "),
+        (["--episodes", "100000"], "--episodes must be in [2, 10000]"),
+        (["--env-kwargs", '{"control_dt": 1e300}'], "--env-kwargs: control_dt must be a finite number in"),
+        (["--env-kwargs", "{nope"], "--env-kwargs: not JSON"),
+        (["--env-kwargs", "[1]"], "--env-kwargs must be a JSON object"),
+        (["--trace", "pd"], "--trace pd: not among --policies"),
+    ):
+        err = _one_line_error(_run("evaluate.py", *common, *bad, "--out", str(out)), "evaluate.py")
+        assert message in err
+        assert _files(out) == before
+
+
+def test_6_two_policies_with_the_same_basename_keep_both_results(tiny_run, tmp_path):
+    import shutil
+
+    twins = [tmp_path / "runs" / "ref", tmp_path / "runs2" / "ref"]
+    for twin in twins:
+        shutil.copytree(tiny_run, twin)
+    out = tmp_path / "eval"
+    done = _run(
+        "evaluate.py",
+        "--policies",
+        *map(str, twins),
+        "--episodes",
+        "2",
+        "--env-kwargs",
+        '{"max_episode_steps": 50}',
+        "--no-plots",
+        "--out",
+        str(out),
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["policies"]) == {"runs/ref", "runs2/ref", "adaptive"}
+    assert sum("labelled runs2/ref" in note for note in summary["notes"]) == 1
+    assert "labelled runs/ref" in done.stdout
+    rows = (out / "episodes.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 3 * 2 and {row.split(",")[0] for row in rows[1:]} == {"runs/ref", "runs2/ref", "adaptive"}
+
+
+def test_6_a_model_scored_on_another_task_is_noted(tiny_run, tmp_path):
+    out = tmp_path / "eval"
+    common = ["--policies", str(tiny_run), "--episodes", "2", "--no-plots", "--out", str(out)]
+    same = _run("evaluate.py", *common, "--env-kwargs", '{"max_episode_steps": 50}')
+    assert same.returncode == 0, same.stderr
+    assert "notes" not in json.loads((out / "summary.json").read_text()) and "note:" not in same.stdout
+    other = _run("evaluate.py", *common, "--env", "RiserVessel3DRandom-v1", "--env-kwargs", '{"max_episode_steps": 30}')
+    assert other.returncode == 0, other.stderr
+    (note,) = json.loads((out / "summary.json").read_text())["notes"]
+    assert "was trained on RiserVessel3D-v1" in note and "scored on RiserVessel3DRandom-v1" in note
+    assert f"note: {note}" in other.stdout
+
+
+# ---------------------------------------------------------------------------------------------
+# 7. sweeps (no Ray needed: every check runs before it starts)
+
+
+def _sweep_spec(**train) -> dict:
+    return {
+        "name": "inputs",
+        "grid": {"algo": ["ppo"]},
+        "train": {
+            "env": "RiserVessel3D-v1",
+            "residual": True,
+            "seed": 0,
+            "timesteps": 256,
+            "n_envs": 2,
+            "env_kwargs": {"max_episode_steps": 50},
+            **train,
+        },
+        "evaluate": {"policies": ["zero"], "episodes": 2, "seed": 20000, "no_plots": True},
+    }
+
+
+def test_7_a_trial_of_other_settings_is_never_reused(tmp_path):
+    pytest.importorskip("yaml")
+    from agents import sweep
+
+    out = tmp_path / "sweep"
+    (trial,) = sweep.expand_trials(_sweep_spec(), out)
+    Path(trial["dir"]).mkdir(parents=True)
+    Path(trial["dir"], "trial.json").write_text(json.dumps(trial))
+    assert [t["name"] for t in sweep.expand_trials(_sweep_spec(), out)] == ["ppo"]  # the same settings: reused
+    with pytest.raises(sweep.SpecError, match=r"trial ppo: .* other settings \(train\.seed 1 here, 0 recorded\)"):
+        sweep.expand_trials(_sweep_spec(seed=1), out)
+    with pytest.raises(sweep.SpecError, match=r"train\.timesteps 512 here, 256 recorded"):
+        sweep.run_sweep(_sweep_spec(timesteps=512), out)  # refused before sweep.json or Ray
+    assert not (out / "sweep.json").exists()
+    Path(trial["dir"], "trial.json").write_text("[1]")
+    with pytest.raises(sweep.SpecError, match="is not a trial's record"):
+        sweep.expand_trials(_sweep_spec(), out)
+
+
+def test_7_a_foreign_train_run_at_a_trials_directory_is_detected(tiny_run, tmp_path):
+    pytest.importorskip("yaml")
+    import shutil
+
+    from agents import sweep
+
+    out = tmp_path / "sweep"
+    shutil.copytree(tiny_run, out / "ppo")  # a train.py run: seed 0, other budget and hyperparameters
+    with pytest.raises(sweep.SpecError, match=r"trial ppo: .*config.json is a run of other settings"):
+        sweep.expand_trials(_sweep_spec(), out)
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"name": ".."}, "name must be a directory name"),
+        ({"name": "a/b"}, "name must be a directory name"),
+        ({"grid": {"algo": ["ppo"], "base": [".."]}}, "invalid choice"),
+        ({"evaluate": {"episodes": 1}}, "trial ppo: evaluate.episodes must be an integer in [2, 10000], got 1"),
+        ({"evaluate": {"seed": -5}}, "trial ppo: evaluate.seed must be an integer in [0,"),
+        ({"evaluate": {"policies": ["nosuch"]}}, "evaluate.policies: 'nosuch' is neither a baseline"),
+        ({"evaluate": {"env_kwargs": {"control_dt": 1e300}}}, "evaluate.env_kwargs: control_dt must be"),
+        ({"evaluate": {"no_plots": "yes"}}, "evaluate.no_plots must be true or false"),
+    ],
+)
+def test_7_names_and_the_evaluate_block_are_checked_before_ray(tmp_path, change, message):
+    pytest.importorskip("yaml")
+    import re
+
+    from agents import sweep
+
+    spec = {**_sweep_spec(), **change}
+    with pytest.raises(sweep.SpecError, match=re.escape(message)):
+        sweep.check_spec(spec)
+        sweep.run_sweep(spec, tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_7_a_trial_name_cannot_leave_the_sweep_folder(tmp_path):
+    from agents.sweep import SpecError, make_trial
+
+    for name in ("..", ".", "../x", "/abs", "a/b"):
+        with pytest.raises(SpecError, match="trial name must be a directory name"):
+            make_trial(_sweep_spec(), {}, tmp_path, name=name)
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        (b"grid: {algo: [ppo]\n", "not valid YAML at line"),
+        (b"\xff\xfe\x00binary", "not a sweep file (not UTF-8 text)"),
+        (b"- a\n- b\n", "a sweep file is a mapping, got list"),
+    ],
+)
+def test_7_a_malformed_sweep_file_is_one_line_naming_it(tmp_path, content, message):
+    pytest.importorskip("yaml")
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(content)
+    err = _one_line_error(_run("sweep.py", str(path)), "sweep.py")
+    assert message in err and str(path) in err
