@@ -49,17 +49,21 @@ def trial_row(
     }
     if ran is False and row["status"] == "done":
         row["status"] = "done (earlier)"
-    summary = run_dir / "summary.json"
-    if summary.is_file():
-        row["timesteps"] = json.loads(summary.read_text()).get("timesteps", "")
+    summary = _read(run_dir / "summary.json")
+    if summary is not None:
+        row["timesteps"] = summary.get("timesteps", "")
     elif (run_dir / "checkpoints").is_dir():
         from agents.checkpoints import newest_complete
 
         newest, _ = newest_complete(run_dir / "checkpoints")
         row["timesteps"] = f"{newest.steps} (checkpoint)" if newest is not None else ""
-    evaluation = run_dir / "eval" / "summary.json"
-    if evaluation.is_file():
-        policies = json.loads(evaluation.read_text())["policies"]
+    evaluation = _read(run_dir / "eval" / "summary.json")
+    policies = evaluation.get("policies") if evaluation is not None else None
+    if evaluation is not None and not (
+        isinstance(policies, dict) and isinstance(policies.get(trial["name"]), dict) and REFERENCE in policies
+    ):
+        row["error"] = row["error"] or f"{run_dir / 'eval' / 'summary.json'} has no scores of {trial['name']}"
+    elif evaluation is not None:
         agent = policies[trial["name"]]
         row.update(
             score=agent["score"]["mean"],
@@ -69,6 +73,16 @@ def trial_row(
             relative_ci95=agent["relative_score"]["ci95"],
         )
     return row
+
+
+def _read(path: Path) -> dict | None:
+    """The JSON object in ``path``, or ``None`` if there is none (absent, damaged, not an object):
+    a row reports what the files hold and never fails on them."""
+    try:
+        document = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return document if isinstance(document, dict) else None
 
 
 def _num(value: float, digits: int = 4) -> str:

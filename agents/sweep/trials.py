@@ -162,6 +162,8 @@ def _validate_evaluate(trial: dict) -> None:
                 f"trial {name}: evaluate.policies: {policy!r} is neither a baseline "
                 f"({', '.join(sorted(POLICY_NAMES))}) nor an existing run"
             )
+        if policy not in POLICY_NAMES and Path(policy).name == name:  # its label would collide with the trial's
+            raise SpecError(f"trial {name}: evaluate.policies: {policy!r} has the trial's own name")
     episodes, seed = ev["episodes"], ev["seed"]
     if not (isinstance(episodes, int) and not isinstance(episodes, bool) and 2 <= episodes <= MAX_EPISODES):
         raise SpecError(f"trial {name}: evaluate.episodes must be an integer in [2, {MAX_EPISODES}], got {episodes!r}")

@@ -358,6 +358,47 @@ def tiny_run(tmp_path_factory) -> Path:
     return out
 
 
+@pytest.mark.parametrize(
+    "manifest",
+    [
+        lambda steps: {"format": 1, "steps": steps, "files": []},
+        lambda steps: {"model.zip": 5},
+        lambda steps: {"format": 1, "steps": steps, "files": {"model.zip": {"size": 5}}},
+        lambda steps: {"format": 1, "steps": steps, "files": {}},
+    ],
+)
+def test_3_resume_sets_aside_a_newest_checkpoint_with_a_wrong_manifest(tiny_run, tmp_path, manifest):
+    import shutil
+
+    run_dir = tmp_path / "run"
+    shutil.copytree(tiny_run, run_dir)
+    for name in ("summary.json", "final_model.zip"):  # as if killed before the end
+        (run_dir / name).unlink()
+    newest, _ = newest_complete(run_dir / "checkpoints")
+    (newest.path / checkpoints.MANIFEST).write_text(json.dumps(manifest(newest.steps)))
+    resumed = _run("train.py", "--resume", str(run_dir))
+    assert resumed.returncode == 0, resumed.stderr
+    assert f"setting aside {newest.path.name}: malformed manifest" in resumed.stdout
+    assert (run_dir / "checkpoints" / "broken" / newest.path.name).is_dir()
+    assert "resuming" in resumed.stdout or "starting from scratch" in resumed.stdout
+    assert json.loads((run_dir / "summary.json").read_text())["timesteps"] == 256
+
+
+def test_5_resume_refuses_extreme_env_kwargs_in_a_runs_config(tiny_run, tmp_path):
+    import shutil
+
+    run_dir = tmp_path / "run"
+    shutil.copytree(tiny_run, run_dir)
+    (run_dir / "summary.json").unlink()
+    config = json.loads((run_dir / "config.json").read_text())
+    config["env_kwargs"] = {"control_dt": 1e300}
+    (run_dir / "config.json").write_text(json.dumps(config))
+    before = sorted(str(p) for p in run_dir.rglob("*"))
+    err = _one_line_error(_run("train.py", "--resume", str(run_dir)), "train.py")
+    assert "control_dt must be a finite number in (0, 10]" in err
+    assert sorted(str(p) for p in run_dir.rglob("*")) == before
+
+
 def _files(folder: Path) -> dict:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
 
