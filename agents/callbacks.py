@@ -141,9 +141,9 @@ class RunCallback(BaseCallback):
         if score < self.best:
             self.best = score
             if training_norm is not None:
-                checkpoints.atomic_write(self.run_dir / "best_vecnormalize.pkl", training_norm.save)
-            atomic_model_save(self.model, self.run_dir / "best_model.zip")
-        checkpoints.atomic_write_text(self.run_dir / "evaluations.json", json.dumps(self.history, indent=1))
+                checkpoints.atomic_write(self.run_dir / rundir.BEST_NORMALIZER, training_norm.save)
+            atomic_model_save(self.model, self.run_dir / rundir.BEST_MODEL)
+        checkpoints.atomic_write_text(self.run_dir / rundir.EVALUATIONS, json.dumps(self.history, indent=1))
 
     def _on_step(self) -> bool:
         if self.stopped:

@@ -12,6 +12,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStac
 
 from agents.config import ALGORITHMS, POLICIES
 from agents.residual import ResidualVecEnv
+from agents.rundir import BEST_MODEL, BEST_NORMALIZER, CONFIG, FINAL_MODEL, FINAL_NORMALIZER
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
 
@@ -399,7 +400,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
         if not path.is_file():
             raise ValueError(f"no model zip {path}")
         run_dir, model_path = path.parent, path
-        if not (run_dir / "config.json").is_file():
+        if not (run_dir / CONFIG).is_file():
             raise ValueError(
                 f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
                 "env stack it was trained on"
@@ -407,7 +408,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
     elif path.is_dir():
         run_dir = path
         read_run_config(run_dir)
-        model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
+        model_path = next((run_dir / f for f in (BEST_MODEL, FINAL_MODEL) if (run_dir / f).is_file()), None)
         if model_path is None:
             raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     else:
@@ -416,7 +417,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
             f"zip, got {str(name)!r}"
         )
     stem = model_path.name.removesuffix(".zip")
-    candidates = {"best_model": "best_vecnormalize.pkl", "final_model": "vecnormalize.pkl"}
+    candidates = {BEST_MODEL.removesuffix(".zip"): BEST_NORMALIZER, FINAL_MODEL.removesuffix(".zip"): FINAL_NORMALIZER}
     stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
     config = read_run_config(run_dir)
     if config.get("normalize", False) and not stats.is_file():

@@ -61,8 +61,11 @@ CHECKPOINT_MODEL, CHECKPOINT_ENV, CHECKPOINT_RANDOM, CHECKPOINT_EVALUATIONS = (
 CHECKPOINT_PARTS = (CHECKPOINT_MODEL, CHECKPOINT_ENV, CHECKPOINT_RANDOM, CHECKPOINT_EVALUATIONS)
 CHECKPOINT_REPLAY_BUFFER = "replay_buffer.pkl"
 #: What a sweep writes into a trial's directory beside the run (:mod:`agents.sweep`).
-SWEEP_FILES = ("trial.json", "train.log", "eval.log")
-SWEEP_DIRS = ("eval", "eval.partial")
+TRIAL_RECORD, TRAIN_LOG, EVALUATION_LOG = "trial.json", "train.log", "eval.log"
+#: A trial's evaluation (evaluate.py's outputs), written into the partial one and renamed.
+EVALUATION_DIR, PARTIAL_EVALUATION_DIR = "eval", "eval.partial"
+SWEEP_FILES = (TRIAL_RECORD, TRAIN_LOG, EVALUATION_LOG)
+SWEEP_DIRS = (EVALUATION_DIR, PARTIAL_EVALUATION_DIR)
 #: ``<dir>/.tmp-<pid>-<name>``: an atomic write in progress (:func:`agents.checkpoints.atomic_write`).
 TEMPORARY = re.compile(r"\.tmp-(\d+)-.+")
 #: Checkpoint files of an earlier train.py (SB3's ``CheckpointCallback``), refused by ``--resume``.

@@ -12,12 +12,15 @@ complete or set aside, see :mod:`agents.checkpoints`), ``best_model.zip`` (best 
 evaluation), ``final_model.zip``, ``evaluations.json``, ``summary.json`` (written last: the run
 is finished) and TensorBoard logs in ``tb/``.
 
-Faults: every file is written atomically; one process at a time holds a run directory (a
-``.lock`` file; a stale one, whose process is gone, is taken over); SIGINT or SIGTERM saves a
+Faults: every file is written atomically (the temporary files of dead processes are deleted by
+``--resume`` and ``--force``); one process at a time holds a run directory (an ``flock`` on
+``.lock``); a run writes its marker first (:mod:`agents.rundir`), and ``--force`` deletes only
+a run's own files, refusing a directory that holds anything else; SIGINT or SIGTERM saves a
 checkpoint at the next rollout start and exits (status 130 / 143); ``--resume`` continues from
 the newest complete checkpoint and repeats the uninterrupted run exactly (same final model),
 says so and exits 0 for a finished run, and refuses flags that contradict the run's settings.
-Every setting is checked, and the env and model are built, before any file is written.
+Every setting is checked, and the env and model are built (the env stepped once), before any
+file is written.
 """
 
 from __future__ import annotations
@@ -390,6 +393,7 @@ def build(config: dict):
     """The run's training env stack and a fresh model (nothing written yet): every setting
     that SB3 or the env refuses fails here, before the run directory is touched."""
     from agents.factory import agent_stack, make_model, make_vec_env
+    from agents.rundir import TENSORBOARD
 
     venv = make_vec_env(
         config["env"],
@@ -409,7 +413,7 @@ def build(config: dict):
         venv,
         config["hyperparameters"],
         config["seed"],
-        str(Path(config["out"]) / "tb"),
+        str(Path(config["out"]) / TENSORBOARD),
         zero_init=zero_init,
     )
     venv.seed(config["seed"])
@@ -480,7 +484,7 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
             for path, reason in incomplete:
                 print(f"setting aside {path.name}: {reason}")
             checkpoints.set_aside([path for path, _ in incomplete])
-            old = sorted((run_dir / "checkpoints").glob("rl_model_*_steps.zip")) if checkpoint is None else []
+            old = sorted((run_dir / rundir.CHECKPOINTS).glob("rl_model_*_steps.zip")) if checkpoint is None else []
             if old:
                 raise RunExists(
                     f"{run_dir} has only checkpoints of an earlier train.py ({old[-1].name}), which "
@@ -513,14 +517,14 @@ def train(config: dict, resume: bool = False, force: bool = False, built: tuple 
             )
             raise SystemExit(128 + stop.signum)
         del model.train  # the callback's wrapper (an instance attribute)
-        atomic_model_save(model, run_dir / "final_model.zip")
+        atomic_model_save(model, run_dir / rundir.FINAL_MODEL)
         if norm is not None:
-            checkpoints.atomic_write(run_dir / "vecnormalize.pkl", norm.save)
+            checkpoints.atomic_write(run_dir / rundir.FINAL_NORMALIZER, norm.save)
         wall = time.perf_counter() - start
         summary = {"timesteps": int(model.num_timesteps), "budget": config["timesteps"], "wall_s_this_session": wall}
         if callback.history:
             summary["last_evaluation"] = callback.history[-1]
-        checkpoints.atomic_write_text(run_dir / "summary.json", json.dumps(summary, indent=1))
+        checkpoints.atomic_write_text(run_dir / rundir.SUMMARY, json.dumps(summary, indent=1))
     print(f"trained {model.num_timesteps} steps in {wall:.0f} s -> {run_dir}")
     if "last_evaluation" in summary:
         ev = summary["last_evaluation"]

@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+from agents.rundir import CONFIG, EVALUATION_DIR, EVALUATION_LOG, PARTIAL_EVALUATION_DIR, TRAIN_LOG, TRIAL_RECORD
 from agents.sweep.summary import (
     _ATTEMPT,
     _attempts,
@@ -102,19 +103,19 @@ def run_trial(trial: dict, threads: int = 1) -> dict:
     if is_done(run_dir):
         return trial_row(trial, ran=False)
     run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / "trial.json").write_text(json.dumps(trial, indent=1))
+    (run_dir / TRIAL_RECORD).write_text(json.dumps(trial, indent=1))
     start = time.perf_counter()
     if not _training_done(run_dir):
-        if (run_dir / "config.json").is_file():  # train.py sets aside checkpoints a kill cut short
+        if (run_dir / CONFIG).is_file():  # train.py sets aside checkpoints a kill cut short
             argv = ["agents.cli.train", "--resume", str(run_dir), "--no-progress"]
         else:
             argv = ["agents.cli.train", *train_argv(trial["train"], trial["hp"], run_dir)]
-        _run_logged(argv, run_dir / "train.log", threads, run_dir)
-    partial = run_dir / "eval.partial"
+        _run_logged(argv, run_dir / TRAIN_LOG, threads, run_dir)
+    partial = run_dir / PARTIAL_EVALUATION_DIR
     shutil.rmtree(partial, ignore_errors=True)
-    _run_logged(["agents.cli.evaluate", *evaluate_argv(trial)], run_dir / "eval.log", threads, run_dir)
-    shutil.rmtree(run_dir / "eval", ignore_errors=True)
-    partial.replace(run_dir / "eval")  # done, atomically
+    _run_logged(["agents.cli.evaluate", *evaluate_argv(trial)], run_dir / EVALUATION_LOG, threads, run_dir)
+    shutil.rmtree(run_dir / EVALUATION_DIR, ignore_errors=True)
+    partial.replace(run_dir / EVALUATION_DIR)  # done, atomically
     return trial_row(trial, ran=True, wall_s=time.perf_counter() - start)
 
 

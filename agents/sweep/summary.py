@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 from agents.reporting import format_percent
+from agents.rundir import CHECKPOINTS, EVALUATION_DIR, FINAL_MODEL, SUMMARY, TRAIN_LOG
 from agents.sweep.trials import _format_value
 
 REFERENCE = "adaptive"
@@ -15,11 +16,11 @@ _ATTEMPT = "=== sweep attempt "
 
 
 def is_done(run_dir: Path) -> bool:
-    return (run_dir / "eval" / "summary.json").is_file()
+    return (run_dir / EVALUATION_DIR / SUMMARY).is_file()
 
 
 def _training_done(run_dir: Path) -> bool:
-    return (run_dir / "summary.json").is_file() and (run_dir / "final_model.zip").is_file()
+    return (run_dir / SUMMARY).is_file() and (run_dir / FINAL_MODEL).is_file()
 
 
 def _attempts(log: Path) -> int:
@@ -37,7 +38,7 @@ def trial_row(
         "trial": trial["name"],
         "status": status or ("done" if is_done(run_dir) else "pending"),
         **{k: _format_value(v) for k, v in trial["params"].items()},
-        "attempts": _attempts(run_dir / "train.log"),
+        "attempts": _attempts(run_dir / TRAIN_LOG),
         "timesteps": "",
         "score": math.nan,
         "score_ci95": math.nan,
@@ -49,20 +50,20 @@ def trial_row(
     }
     if ran is False and row["status"] == "done":
         row["status"] = "done (earlier)"
-    summary = _read(run_dir / "summary.json")
+    summary = _read(run_dir / SUMMARY)
     if summary is not None:
         row["timesteps"] = summary.get("timesteps", "")
-    elif (run_dir / "checkpoints").is_dir():
+    elif (run_dir / CHECKPOINTS).is_dir():
         from agents.checkpoints import newest_complete
 
-        newest, _ = newest_complete(run_dir / "checkpoints")
+        newest, _ = newest_complete(run_dir / CHECKPOINTS)
         row["timesteps"] = f"{newest.steps} (checkpoint)" if newest is not None else ""
-    evaluation = _read(run_dir / "eval" / "summary.json")
+    evaluation = _read(run_dir / EVALUATION_DIR / SUMMARY)
     policies = evaluation.get("policies") if evaluation is not None else None
     if evaluation is not None and not (
         isinstance(policies, dict) and isinstance(policies.get(trial["name"]), dict) and REFERENCE in policies
     ):
-        row["error"] = row["error"] or f"{run_dir / 'eval' / 'summary.json'} has no scores of {trial['name']}"
+        row["error"] = row["error"] or f"{run_dir / EVALUATION_DIR / SUMMARY} has no scores of {trial['name']}"
     elif evaluation is not None:
         agent = policies[trial["name"]]
         row.update(

@@ -8,10 +8,8 @@ import re
 import sys
 from pathlib import Path
 
+from agents.rundir import PARTIAL_EVALUATION_DIR, TRIAL_RECORD
 from agents.sweep.spec import SpecError, check_name
-
-#: The trial's settings, written into its directory when it starts (:func:`check_existing`).
-TRIAL_FILE = "trial.json"
 
 
 def _format_value(value) -> str:
@@ -114,7 +112,7 @@ def evaluate_argv(trial: dict) -> list[str]:
         "--seed",
         str(ev["seed"]),
         "--out",
-        str(Path(trial["dir"]) / "eval.partial"),
+        str(Path(trial["dir"]) / PARTIAL_EVALUATION_DIR),
         "--env-kwargs",
         json.dumps(ev["env_kwargs"], sort_keys=True),
     ]
@@ -208,7 +206,7 @@ def check_existing(trial: dict, config: dict) -> None:
     from agents.rundir import CONFIG, RunConfigError, read_json, read_run_config
 
     run_dir, name = Path(trial["dir"]), trial["name"]
-    record = run_dir / TRIAL_FILE
+    record = run_dir / TRIAL_RECORD
     if record.is_file():
         try:
             recorded = read_json(record, "a trial's record (JSON)")
