@@ -421,9 +421,10 @@ class RiserTask:
     def check_action(self, action) -> np.ndarray:
         """The ``(num_envs, 3)`` float action, refusing wrong shapes, complex and non-finite values
         (a complex action would otherwise be cut to its real part, silently)."""
-        if np.iscomplexobj(action) or (isinstance(action, (list, tuple)) and np.iscomplexobj(np.asarray(action))):
-            raise ValueError(f"action must be real, got a complex {np.asarray(action).dtype} array")
-        arr = np.asarray(action, dtype=float)
+        arr = np.asarray(action)
+        if np.iscomplexobj(arr):
+            raise ValueError(f"action must be real, got a complex {arr.dtype} array")
+        arr = np.asarray(arr, dtype=float)
         if arr.shape != (self.num_envs, 3):
             if self.num_envs == 1 and arr.shape == (3,):
                 arr = arr[None]
