@@ -579,42 +579,47 @@ def test_action_repeat_trains_on_the_same_score_that_evaluation_reads(crash):
         make_sb3_vec_env(ENV, num_envs=1, action_repeat=0)
 
 
-def test_force_starts_over_without_the_old_runs_files(tmp_path):
+def test_force_starts_over_without_the_old_runs_files(tmp_path, capsys):
     out = _train(tmp_path, "ppo")
     keep = out / "notes.txt"
     keep.write_text("not a run file")
     old = sorted(p.name for p in (out / "checkpoints").iterdir())
     (out / "checkpoints" / "step_000000099999").mkdir()
+    before = sorted(str(p) for p in out.rglob("*"))
     # a shorter run with --force: nothing of the old run may survive into the new one
-    train.main(
-        [
-            "--algo",
-            "ppo",
-            "--timesteps",
-            "128",
-            "--n-envs",
-            "2",
-            "--out",
-            str(out),
-            "--eval-freq",
-            "128",
-            "--eval-episodes",
-            "2",
-            "--checkpoint-freq",
-            "128",
-            "--no-progress",
-            "--force",
-            "--env-kwargs",
-            json.dumps(SHORT),
-            "--hp",
-            "n_steps=64",
-            "batch_size=64",
-            "n_epochs=2",
-        ]
-    )
+    argv = [
+        "--algo",
+        "ppo",
+        "--timesteps",
+        "128",
+        "--n-envs",
+        "2",
+        "--out",
+        str(out),
+        "--eval-freq",
+        "128",
+        "--eval-episodes",
+        "2",
+        "--checkpoint-freq",
+        "128",
+        "--no-progress",
+        "--force",
+        "--env-kwargs",
+        json.dumps(SHORT),
+        "--hp",
+        "n_steps=64",
+        "batch_size=64",
+        "n_epochs=2",
+    ]
+    with pytest.raises(SystemExit) as exit_info:  # a file that no run wrote: refused, nothing deleted
+        train.main(argv)
+    assert exit_info.value.code == 2 and f"holds {keep}, which no run of this project wrote" in capsys.readouterr().err
+    assert sorted(str(p) for p in out.rglob("*")) == before
+    keep = keep.rename(tmp_path / keep.name)
+    train.main(argv)
     evaluations = json.loads((out / "evaluations.json").read_text())
     assert [e["timesteps"] for e in evaluations] == [128]
     assert old == ["step_000000000128"]
     assert not (out / "checkpoints").exists()  # 128 steps: one rollout, no checkpoint
     assert json.loads((out / "config.json").read_text())["timesteps"] == 128
-    assert keep.read_text() == "not a run file"  # only run files are deleted
+    assert keep.read_text() == "not a run file"
