@@ -234,7 +234,6 @@ def _own(name: str) -> bool:
         or name in SWEEP_DIRS
         or name in (MARKER, LOCK)
         or TEMPORARY.fullmatch(name) is not None
-        or name.startswith(LOCK + ".")  # the lock's own temporary files
     )
 
 
