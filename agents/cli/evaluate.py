@@ -124,7 +124,13 @@ def check_arguments(args: argparse.Namespace) -> tuple[dict, list[str], dict, li
     names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
     notes = []
     for name in names:
-        if name in POLICY_NAMES or (Path(name) / "apg.json").is_file():
+        if name in POLICY_NAMES:
+            continue
+        if (Path(name) / "apg.json").is_file():  # a policy trained through the model (agents/apg.py)
+            try:
+                check_apg_policy(Path(name))
+            except ValueError as error:
+                _fail(f"policy {name!r}: {error}")
             continue
         try:
             run_dir, model_path, _ = model_files(name)
@@ -237,6 +243,21 @@ def write_outputs(out: Path, summary: dict, table: str, results: dict, traces: d
             path.unlink(missing_ok=True)
     (out / PARTIAL).unlink(missing_ok=True)
     fsync_directory(out)
+
+
+def check_apg_policy(run_dir: Path) -> None:
+    """An APG policy's files read as one: ``apg.json`` an object whose ``hidden`` lists the layer
+    sizes, and ``apg.pt`` beside it (checked before any work, like a model zip)."""
+    from agents.rundir import read_json
+
+    config = read_json(run_dir / "apg.json", "an APG policy's config (JSON)")
+    hidden = config.get("hidden") if isinstance(config, dict) else None
+    if not (
+        isinstance(hidden, list) and all(isinstance(h, int) and not isinstance(h, bool) and h >= 1 for h in hidden)
+    ):
+        raise ValueError(f"{run_dir / 'apg.json'}: field 'hidden' must be a list of layer sizes >= 1, got {hidden!r}")
+    if not (run_dir / "apg.pt").is_file():
+        raise ValueError(f"{run_dir} has no apg.pt beside its apg.json")
 
 
 def check_model_file(path: Path) -> None:

@@ -423,6 +423,19 @@ def test_6_bad_seeds_and_kwargs_fail_before_an_earlier_evaluation_is_touched(tmp
         assert _files(out) == before
 
 
+def test_6_a_damaged_apg_policy_is_refused_before_any_file_is_opened(tmp_path):
+    policy = tmp_path / "apg"
+    policy.mkdir()
+    out = tmp_path / "eval"
+    for content, message in (("{", "apg.json: not an APG policy's config"), ('{"hidden": "x"}', "field 'hidden'")):
+        (policy / "apg.json").write_text(content)
+        err = _one_line_error(_run("evaluate.py", "--policies", str(policy), "--out", str(out)), "evaluate.py")
+        assert message in err and not out.exists()
+    (policy / "apg.json").write_text('{"hidden": [8]}')
+    err = _one_line_error(_run("evaluate.py", "--policies", str(policy), "--out", str(out)), "evaluate.py")
+    assert "has no apg.pt" in err and not out.exists()
+
+
 def test_6_two_policies_with_the_same_basename_keep_both_results(tiny_run, tmp_path):
     import shutil
 
