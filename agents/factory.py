@@ -12,6 +12,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStac
 
 from agents.config import ALGORITHMS, POLICIES
 from agents.residual import ResidualVecEnv
+from agents.rundir import BEST_MODEL, BEST_NORMALIZER, CONFIG, FINAL_MODEL, FINAL_NORMALIZER
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
 
@@ -23,6 +24,7 @@ __all__ = [
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
+    "check_task_kwargs",
     "load_policy",
     "make_model",
     "make_vec_env",
@@ -62,6 +64,39 @@ def check_env_id(env_id: str) -> None:
     known = sorted(riser_gym.ENV_IDS)  # the residual ids wrap these; train.py --residual does it here
     if env_id not in known:
         raise ValueError(f"env must be one of {known}, got {env_id!r}")
+
+
+def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:
+    """The task's own checks of its keyword arguments (every number has its range there), then
+    one reset and one step of a single env, so that nothing the task accepts can fail only once
+    a run or an evaluation has written its first file. A ``ValueError`` of one line."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    if not isinstance(env_kwargs, dict):
+        raise ValueError(f"env kwargs must be a JSON object, got {json.dumps(env_kwargs)}")
+    key = (env_id, json.dumps(env_kwargs, sort_keys=True, default=repr))
+    if key in _CHECKED_TASK_KWARGS:  # a sweep checks the same kwargs for each of its trials
+        return
+    try:
+        venv = make_sb3_vec_env(env_id, 1, **env_kwargs)
+    except TypeError as error:  # an unknown keyword
+        raise ValueError(str(error)) from None
+    try:
+        venv.reset()
+        venv.step(np.zeros((1, *venv.action_space.shape), dtype=venv.action_space.dtype))
+    except Exception as error:  # noqa: BLE001 (any failure of the task's first step is the kwargs')
+        lines = str(error).strip().splitlines()
+        raise ValueError(
+            f"{json.dumps(env_kwargs)}: the task fails at its first step ({type(error).__name__}: "
+            f"{lines[0] if lines else ''})"
+        ) from None
+    finally:
+        venv.close()
+    _CHECKED_TASK_KWARGS.add(key)
+
+
+#: ``(env id, kwargs as JSON)`` that :func:`check_task_kwargs` passed in this process.
+_CHECKED_TASK_KWARGS: set[tuple[str, str]] = set()
 
 
 def make_vec_env(
@@ -348,10 +383,11 @@ def make_model(
 
 
 def read_run_config(run_dir: str | Path) -> dict:
-    path = Path(run_dir) / "config.json"
-    if not path.is_file():
-        raise ValueError(f"{run_dir} is not a training run directory (no config.json)")
-    return json.loads(path.read_text())
+    """The run's checked ``config.json`` (:func:`agents.rundir.read_run_config`): a
+    ``ValueError`` naming the file and the field if it is not a run's config."""
+    from agents.rundir import read_run_config as read
+
+    return read(run_dir)
 
 
 def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
@@ -364,7 +400,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
         if not path.is_file():
             raise ValueError(f"no model zip {path}")
         run_dir, model_path = path.parent, path
-        if not (run_dir / "config.json").is_file():
+        if not (run_dir / CONFIG).is_file():
             raise ValueError(
                 f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
                 "env stack it was trained on"
@@ -372,7 +408,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
     elif path.is_dir():
         run_dir = path
         read_run_config(run_dir)
-        model_path = next((run_dir / f for f in ("best_model.zip", "final_model.zip") if (run_dir / f).is_file()), None)
+        model_path = next((run_dir / f for f in (BEST_MODEL, FINAL_MODEL) if (run_dir / f).is_file()), None)
         if model_path is None:
             raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     else:
@@ -381,7 +417,7 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
             f"zip, got {str(name)!r}"
         )
     stem = model_path.name.removesuffix(".zip")
-    candidates = {"best_model": "best_vecnormalize.pkl", "final_model": "vecnormalize.pkl"}
+    candidates = {BEST_MODEL.removesuffix(".zip"): BEST_NORMALIZER, FINAL_MODEL.removesuffix(".zip"): FINAL_NORMALIZER}
     stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
     config = read_run_config(run_dir)
     if config.get("normalize", False) and not stats.is_file():
