@@ -414,7 +414,7 @@ def test_6_bad_seeds_and_kwargs_fail_before_an_earlier_evaluation_is_touched(tmp
         (["--seed", str(2**32)], "--seed must be in [0, "),
         (["--episodes", "100000"], "--episodes must be in [2, 10000]"),
         (["--env-kwargs", '{"control_dt": 1e300}'], "--env-kwargs: control_dt must be a finite number in"),
-        (["--env-kwargs", "{nope"], "--env-kwargs: not JSON"),
+        (["--env-kwargs", "{nope"], "--env-kwargs must be a JSON object"),
         (["--env-kwargs", "[1]"], "--env-kwargs must be a JSON object"),
         (["--trace", "pd"], "--trace pd: not among --policies"),
     ):
