@@ -100,11 +100,15 @@ def fingerprint(sources: tuple[str, ...]) -> str:
     return digest.hexdigest()
 
 
+#: A line of a progress bar (SB3's rich bar, tqdm): timing noise, not output.
+PROGRESS_BAR = re.compile(r"[━█▏▎▍▌▋▊▉]+.*\bit/s\b")
+
+
 def _clean(text: str) -> str:
-    """Printed text as a page shows it: progress bars' carriage-return frames and colour codes dropped."""
+    """Printed text as a page shows it: progress bars, their carriage-return frames and colour codes dropped."""
     text = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", text)
     lines = [line.rsplit("\r", 1)[-1].rstrip() for line in text.splitlines()]
-    return "\n".join(line for line in lines if line)
+    return "\n".join(line for line in lines if line and not PROGRESS_BAR.search(line))
 
 
 def record(name: str) -> dict:
