@@ -4,10 +4,12 @@ Gymnasium's ``SyncVectorEnv`` and SB3's ``DummyVecEnv`` of the single env.
     python benchmarks/envs.py                # steps per second, side by side
     python benchmarks/envs.py --scores       # also the reference laws' scores on both tasks
 
-Every figure is the best of ``--repeats`` timed runs of ``--steps`` vector steps (after a
-warm-up that compiles the kernel), so that another process on the machine costs a repeat,
-not the figure. Actions are zero (the cost of a step does not depend on them). The rate is
-env steps per second: vector steps times ``num_envs``. "simulator alone" is
+Every figure is the best of ``--repeats`` timed runs of ``--steps`` vector steps (the single
+env: ten times as many runs; after a warm-up that compiles the kernel), so that another process
+on the machine costs a repeat, not the figure; the runs of the rows of one table take turns, so
+that their ratios compare like with like. Actions are zero (the cost of a step does not depend
+on them). The rate is env steps per second: vector steps times ``num_envs``. "numba kernel
+alone" is the simulator's compiled loop called directly on its arrays, "simulator alone"
 ``RiserSimulator.advance`` over one control period with no env around it: the physics floor
 that no env on the same machine can beat.
 """
@@ -31,32 +33,49 @@ ENV_ID = "RiserVessel3D-v1"
 NO_LIMIT = 10**9
 
 
-def _best_rate(step, num_envs: int, steps: int, repeats: int) -> float:
-    """Env steps per second of ``step()`` (one call steps ``num_envs`` envs), best of ``repeats``."""
-    for _ in range(10):
-        step()
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        for _ in range(steps):
+def _best_rates(steps_by_name: dict, num_envs: int, steps: int, repeats: int) -> dict[str, float]:
+    """Env steps per second of each ``step()`` (one call steps ``num_envs`` envs), best of
+    ``repeats`` runs of ``steps`` calls; the runs take turns, so that load that comes and goes
+    during the run costs each of them alike and their ratios stay fair."""
+    for step in steps_by_name.values():
+        for _ in range(10):
             step()
-        best = min(best, time.perf_counter() - start)
-    return num_envs * steps / best
+    best = dict.fromkeys(steps_by_name, np.inf)
+    for _ in range(repeats):
+        for name, step in steps_by_name.items():
+            start = time.perf_counter()
+            for _ in range(steps):
+                step()
+            best[name] = min(best[name], time.perf_counter() - start)
+    return {name: num_envs * steps / seconds for name, seconds in best.items()}
 
 
 def single_env_rates(steps: int, repeats: int) -> dict[str, float]:
+    """One riser, one control period per call: the numba kernel called directly on the simulator's
+    arrays (the physics with nothing around it), ``RiserSimulator.advance``, the env and the
+    env as ``gym.make`` wraps it."""
+    from riser_gym import _kernel
+
     sim = RiserSimulator()
-    force = np.zeros(3)
+    force = np.zeros((1, 3))
+    n_steps = sim.steps_for(0.1)
+    state = (sim._x, sim._v, sim._force, sim._steps, sim._finite, sim._rows, sim._profile)
     raw = riser_gym.envs.RiserVesselEnv()
     raw.reset(seed=0)
     wrapped = gym.make(ENV_ID, max_episode_steps=NO_LIMIT)
     wrapped.reset(seed=0)
     action = np.zeros(3, dtype=np.float32)
-    return {
-        "simulator alone (the floor)": _best_rate(lambda: sim.advance(force, 0.1), 1, steps, repeats),
-        "RiserVesselEnv.step (raw)": _best_rate(lambda: raw.step(action), 1, steps, repeats),
-        "gym.make(id).step (wrapped)": _best_rate(lambda: wrapped.step(action), 1, steps, repeats),
-    }
+    return _best_rates(
+        {
+            "numba kernel alone": lambda: _kernel.advance_serial(*state, force, n_steps, sim.dt, sim.h, False),
+            "RiserSimulator.advance": lambda: sim.advance(force, 0.1),
+            "RiserVesselEnv.step (raw)": lambda: raw.step(action),
+            "gym.make(id).step (wrapped)": lambda: wrapped.step(action),
+        },
+        1,
+        steps,
+        repeats,
+    )
 
 
 def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
@@ -75,13 +94,18 @@ def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     dummy.reset()
     sim = RiserSimulator(num_envs=num_envs)
     forces = np.zeros((num_envs, 3))
-    return {
-        "simulator alone (the floor)": _best_rate(lambda: sim.advance(forces, 0.1), num_envs, steps, repeats),
-        "native vector env": _best_rate(lambda: native.step(actions), num_envs, steps, repeats),
-        "SB3 adapter (RiserVesselSB3VecEnv)": _best_rate(lambda: sb3.step(actions), num_envs, steps, repeats),
-        "SyncVectorEnv of the single env": _best_rate(lambda: sync.step(actions), num_envs, steps, repeats),
-        "DummyVecEnv of the single env": _best_rate(lambda: dummy.step(actions), num_envs, steps, repeats),
-    }
+    return _best_rates(
+        {
+            "simulator alone (the floor)": lambda: sim.advance(forces, 0.1),
+            "native vector env": lambda: native.step(actions),
+            "SB3 adapter (RiserVesselSB3VecEnv)": lambda: sb3.step(actions),
+            "SyncVectorEnv of the single env": lambda: sync.step(actions),
+            "DummyVecEnv of the single env": lambda: dummy.step(actions),
+        },
+        num_envs,
+        steps,
+        repeats,
+    )
 
 
 def reference_scores(env_id: str, episodes: int) -> None:
@@ -130,10 +154,11 @@ def main() -> None:
     args = parser.parse_args()
 
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, numpy {np.__version__}")
-    single = single_env_rates(10 * args.steps, args.repeats)
-    print("\nSingle env (nominal task, control period 0.1 s = 10 simulator steps)")
+    single = single_env_rates(args.steps, 10 * args.repeats)
+    kernel = single["numba kernel alone"]
+    print("\nSingle env (nominal task, control period 0.1 s = 10 simulator steps; time relative to the kernel's)")
     for name, rate in single.items():
-        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step")
+        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step   x{kernel / rate:5.2f}")
 
     for num_envs in (8, 64):
         steps = max(20, args.steps * 8 // num_envs)

@@ -89,3 +89,65 @@ def observe_and_score(
         costs[e, 2] = weights[2] * change
         costs[e, 3] = mean_square
         max_abs[e] = largest
+
+
+@numba.njit(cache=True)
+def end_period(
+    finite,
+    elapsed_steps,
+    simulator_steps,
+    dt,
+    displacement_limit,
+    limit_cost,
+    horizon,
+    max_episode_steps,
+    limit_code,
+    non_finite_code,
+    costs,
+    max_abs,
+    reward,
+    terminated,
+    truncated,
+    termination_code,
+    parts,
+):
+    """The episode end and the bill of a control period, for every env ``e`` (after
+    :func:`observe_and_score`, whose ``costs`` and ``max_abs`` it reads):
+
+    * ``elapsed_steps[e] += 1``; ``truncated[e]``: ``elapsed_steps[e] >= max_episode_steps``
+      (never where ``max_episode_steps`` is 0);
+    * ``terminated[e]``: the state is not ``finite[e]`` (``termination_code`` ``non_finite_code``)
+      or a node is beyond ``displacement_limit`` (``limit_code``; else the code is 0). Such a
+      step's displacement cost is ``limit_cost`` (capped: a blow-up within one period costs no
+      more than reaching the limit), its termination cost ``limit_cost * max(horizon -
+      elapsed_steps[e], 0)`` (the limit's cost for every step left to the time limit), and a
+      non-finite state's mean square is NaN;
+    * ``parts[:, e] = (displacement, effort, rate, termination cost, mean square, max_abs,
+      time)``, the time ``simulator_steps[e] * dt`` [s], and ``reward[e] = -(displacement +
+      effort + rate + termination cost)``, added in that order.
+    """
+    for e in range(finite.shape[0]):
+        steps = elapsed_steps[e] + 1
+        elapsed_steps[e] = steps
+        displacement_cost, mean_square = costs[e, 0], costs[e, 3]
+        termination_cost = 0.0
+        code = 0
+        if not finite[e]:
+            code = non_finite_code
+            mean_square = np.nan
+        elif max_abs[e] > displacement_limit:
+            code = limit_code
+        if code != 0:
+            displacement_cost = limit_cost
+            termination_cost = limit_cost * max(horizon - steps, 0)
+        termination_code[e] = code
+        terminated[e] = code != 0
+        truncated[e] = max_episode_steps > 0 and steps >= max_episode_steps
+        parts[0, e] = displacement_cost
+        parts[1, e] = costs[e, 1]
+        parts[2, e] = costs[e, 2]
+        parts[3, e] = termination_cost
+        parts[4, e] = mean_square
+        parts[5, e] = max_abs[e]
+        parts[6, e] = simulator_steps[e] * dt
+        reward[e] = -(displacement_cost + costs[e, 1] + costs[e, 2] + termination_cost)

@@ -137,9 +137,9 @@ class RiserVesselEnv(gym.Env):
     def step(self, action):
         if np.shape(action) != (3,):
             raise ValueError(f"action must have shape (3,), got {np.shape(action)}")
-        obs, reward, terminated, truncated, info = self.task.step(action, (self.np_random,))
-        self._last_force = info["force"][0]
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), _scalar_info(info)
+        step = self.task.step_one(action, self.np_random)
+        self._last_force = step[4]["force"]
+        return step
 
     @property
     def displacement_field(self) -> np.ndarray:

@@ -81,6 +81,8 @@ TERMINATION_REASONS = {code: reason for reason, code in TERMINATION_CODES.items(
 #: of the space; inside the displacement limit the scaled signals of a controlled riser stay
 #: far below it (order one on the paper's case).
 OBSERVATION_BOUND = 100.0
+#: The scalar entries of a step's ``info``, in the order :func:`._boundary.end_period` writes them.
+_PARTS = (*COST_KEYS, "mean_square_displacement", "max_displacement", "time")
 
 
 def _number(name: str, value, *, low: float = 0.0, strict: bool = True, integer: bool = False):
@@ -236,6 +238,7 @@ class RiserTask:
                 f"control_dt={config.control_dt} s must be a whole multiple of the simulator step "
                 f"{self.sim.dt} s (n_elements={config.n_elements})"
             ) from None
+        self._period_steps = self.sim.steps_for(config.control_dt)
         self.sim.set_params(self.nominal_params)
         self.force_limits = config.limits.vector()
         scales = config.scales.vector()
@@ -266,10 +269,12 @@ class RiserTask:
         self.__dict__.update(state)
         if "_samples" not in state:  # pickled before observation_window existed (no window)
             self._new_sample_ring()
+        if "_period_steps" not in state:  # pickled before the step cached it
+            self._period_steps = self.sim.steps_for(self.config.control_dt)
 
     def _noise(self, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
         """Sensor noise ``(num_envs, 6)`` [m, 1] on the sampled displacement and slope of ``envs``."""
-        if not self._noise_std.any():
+        if not (self.config.displacement_noise or self.config.slope_noise):
             return self._no_noise
         noise = np.zeros((self.num_envs, 6))
         for e in envs:
@@ -279,8 +284,8 @@ class RiserTask:
     def _observe_and_score(self, active: np.ndarray, noise: np.ndarray, action: np.ndarray):
         """Sensors and costs of the ``active`` envs (the fused loop of :mod:`._boundary`)."""
         observation = np.zeros((self.num_envs, OBSERVATION_SIZE), dtype=np.float32)
-        costs = np.empty((self.num_envs, 4))
-        max_abs = np.empty(self.num_envs)
+        costs = np.zeros((self.num_envs, 4))
+        max_abs = np.zeros(self.num_envs)
         top = np.empty((self.num_envs, 6))
         _boundary.observe_and_score(
             self.sim.displacement,
@@ -420,45 +425,55 @@ class RiserTask:
         Returns:
             ``(observation, reward, terminated, truncated, info)`` arrays over the batch.
         """
-        config = self.config
+        observation, reward, terminated, truncated, parts, top, force, code = self._period(action, rngs, skip)
+        info = dict(zip(_PARTS, parts, strict=True))
+        info.update(top_displacement=top[:, :3], top_slope=top[:, 3:], force=force, termination_code=code)
+        return observation, reward, terminated, truncated, info
+
+    def step_one(self, action, rng: np.random.Generator):
+        """:meth:`step` of a batch of one (the single env) in plain values: ``(observation (12,),
+        reward float, terminated bool, truncated bool, info)``, ``info`` of Python floats and
+        ``int`` (``(3,)`` arrays for the top displacement, slope and force), in :data:`INFO_KEYS`'
+        order. The same numbers as a batch's row: only the packing differs."""
+        observation, reward, terminated, truncated, parts, top, force, code = self._period(action, (rng,), None)
+        *costs, time = parts[:, 0].tolist()
+        info = dict(zip(_PARTS[:-1], costs, strict=True))
+        info.update(top_displacement=top[0, :3], top_slope=top[0, 3:], time=time, force=force[0])
+        info["termination_code"] = int(code[0])
+        return observation[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), info
+
+    def _period(self, action, rngs: Sequence[np.random.Generator], skip):
+        """One control period of :meth:`step`: ``(observation, reward, terminated, truncated,
+        parts, top, force, termination_code)``, ``parts`` the ``(len(_PARTS), num_envs)`` scalar
+        entries of ``info`` (:func:`._boundary.end_period`), ``top`` the exact top displacement
+        and slope ``(num_envs, 6)``."""
+        config, n = self.config, self.num_envs
         action = self.check_action(action).clip(-1.0, 1.0)
         force = action * self.force_limits
-        self.sim.advance(force, config.control_dt)
+        self.sim._advance_steps(force, self._period_steps)  # a finite (num_envs, 3) force: advance()'s checks hold
         active = self._all if skip is None else ~skip
-        noise = self._noise(range(self.num_envs) if skip is None else np.flatnonzero(active), rngs)
+        noise = self._noise(range(n) if skip is None else np.flatnonzero(active), rngs)
         observation, costs, max_abs, top = self._observe_and_score(active, noise, action)
-        displacement_cost, effort_cost, rate_cost, mean_square = costs.T
-        finite = self.sim.finite
-        beyond = (max_abs > config.displacement_limit) & finite
-        terminated = beyond | ~finite
-        reason = np.full(self.num_envs, NOT_TERMINATED, dtype=object)
-        self.elapsed_steps += 1
-        termination_cost = np.zeros(self.num_envs)
-        if terminated.any():
-            reason[beyond] = DISPLACEMENT_LIMIT
-            reason[~finite] = NON_FINITE
-            # the limit's cost for this step (capped: a blow-up within one period is no worse
-            # than reaching the limit) and for every step left to the time limit
-            displacement_cost = np.where(terminated, self._limit_cost, displacement_cost)
-            mean_square = np.where(finite, mean_square, np.nan)
-            remaining = np.maximum(config.horizon - self.elapsed_steps, 0)
-            termination_cost = np.where(terminated, self._limit_cost * remaining, 0.0)
-        reward = -(displacement_cost + effort_cost + rate_cost + termination_cost)
-        if config.max_episode_steps is None:
-            truncated = np.zeros(self.num_envs, dtype=bool)
-        else:
-            truncated = self.elapsed_steps >= config.max_episode_steps
-        info = {
-            "displacement_cost": displacement_cost,
-            "effort_cost": effort_cost,
-            "rate_cost": rate_cost,
-            "termination_cost": termination_cost,
-            "mean_square_displacement": mean_square,
-            "max_displacement": max_abs,
-            "top_displacement": top[:, :3],
-            "top_slope": top[:, 3:],
-            "time": self.sim.t,
-            "force": force,
-            "termination_code": np.array([TERMINATION_CODES[r] for r in reason], dtype=np.int64),
-        }
-        return observation, reward, terminated, truncated, info
+        reward, parts = np.empty(n), np.empty((len(_PARTS), n))
+        terminated, truncated = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
+        code = np.empty(n, dtype=np.int64)
+        _boundary.end_period(
+            self.sim._finite,
+            self.elapsed_steps,
+            self.sim._steps,
+            self.sim.dt,
+            config.displacement_limit,
+            self._limit_cost,
+            config.horizon,
+            config.max_episode_steps or 0,
+            TERMINATION_CODES[DISPLACEMENT_LIMIT],
+            TERMINATION_CODES[NON_FINITE],
+            costs,
+            max_abs,
+            reward,
+            terminated,
+            truncated,
+            code,
+            parts,
+        )
+        return observation, reward, terminated, truncated, parts, top, force, code

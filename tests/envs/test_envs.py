@@ -205,6 +205,49 @@ def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs, 
         assert finals > 0
 
 
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(env_id="RiserVessel3D-v1", displacement_noise=1e-3, slope_noise=1e-5, displacement_limit=10.01),
+        dict(env_id="RiserVessel3DRandom-v1", displacement_limit=9.0),
+        dict(env_id="RiserVessel3DRandom-v1", displacement_limit=9.0, observation_window=3),
+    ],
+    ids=["nominal-noise", "random", "random-window"],
+)
+def test_the_single_env_step_is_the_batched_step_bit_for_bit(kwargs):
+    """The single env packs a batch of one into plain values (RiserTask.step_one); the vector env
+    steps the batch (RiserTask.step). Over episodes that crash, are truncated and restart, with
+    sensor noise and random plants, every number is the same, and the single env's are plain."""
+    kwargs = dict(kwargs)
+    env_id, n = kwargs.pop("env_id"), 3
+    singles = [gym.make(env_id, max_episode_steps=9, **kwargs) for _ in range(n)]
+    batch = gym.make_vec(env_id, num_envs=n, autoreset_mode=AutoresetMode.SAME_STEP, max_episode_steps=9, **kwargs)
+    obs_b, info_b = batch.reset(seed=30)
+    for e, single in enumerate(singles):
+        obs, info = single.reset(seed=30 + e)
+        np.testing.assert_array_equal(obs, obs_b[e])
+        _assert_info_equal(info, {key: value[e] for key, value in info_b.items()})
+    ends = np.zeros(2, dtype=int)
+    for actions in _actions(8, 40, (n, 3)):
+        obs_b, reward_b, terminated_b, truncated_b, info_b = batch.step(actions)
+        for e, single in enumerate(singles):
+            obs, reward, terminated, truncated, info = single.step(actions[e])
+            assert type(reward) is float and type(terminated) is bool and type(truncated) is bool
+            assert type(info["termination_code"]) is int and type(info["time"]) is float
+            assert info["force"].shape == info["top_displacement"].shape == info["top_slope"].shape == (3,)
+            ended = terminated or truncated
+            step_obs, step_info = (info_b["final_obs"][e], info_b["final_info"]) if ended else (obs_b[e], info_b)
+            np.testing.assert_array_equal(obs, step_obs)
+            assert (reward, terminated, truncated) == (reward_b[e], terminated_b[e], truncated_b[e])
+            _assert_info_equal(info, {key: step_info[key][e] for key in INFO_KEYS})
+            if ended:  # the batch restarted the env in the same step
+                obs, info = single.reset()
+                np.testing.assert_array_equal(obs, obs_b[e])
+                _assert_info_equal(info, {key: info_b[key][e] for key in INFO_KEYS})
+            ends += [terminated, truncated]
+    assert ends.min() > 0  # both ends happened, and the episodes after them matched too
+
+
 def test_vector_env_get_set_attr_and_call():
     vec = gym.make_vec("RiserVessel3D-v1", num_envs=2)
     assert vec.get_attr("render_mode") == (None, None)
