@@ -28,6 +28,7 @@ __all__ = [
     "make_vec_env",
     "model_files",
     "read_run_config",
+    "single_threaded_learner",
     "zero_init_action_head",
 ]
 
@@ -302,6 +303,26 @@ def zero_init_action_head(model) -> None:
         model.actor_target.load_state_dict(model.actor.state_dict())
 
 
+def single_threaded_learner() -> None:
+    """Run torch, and the env's numba kernel, on one thread (the caller's), for training.
+
+    The agents' networks are small (two hidden layers of 64, batches of 256): an intra-op thread
+    pool costs more in fork and join than it gains, and on a shared machine every barrier waits
+    for a thread that another process has descheduled (``benchmarks/training.py --baseline``
+    measures both). Numba's OpenMP threading layer shares the OpenMP runtime with torch and sets
+    its thread count back whenever the simulator's multi-threaded kernel runs (from
+    ``PARALLEL_THRESHOLD`` envs), so that kernel is held to one thread too. The arithmetic, and
+    so every number of a run, is the same as with the default threads.
+
+    Torch's setting is the process's, numba's the calling thread's; both stay after training.
+    """
+    import numba
+    import torch
+
+    torch.set_num_threads(1)
+    numba.set_num_threads(1)
+
+
 def make_model(
     algo: str,
     venv: VecEnv,
@@ -311,11 +332,15 @@ def make_model(
     zero_init: bool = False,
 ):
     """An SB3 model of ``algo`` with ``hyperparameters`` (see :mod:`agents.config`); with
-    ``zero_init`` its untrained deterministic action is zero (:func:`zero_init_action_head`)."""
+    ``zero_init`` its untrained deterministic action is zero (:func:`zero_init_action_head`).
+    Training runs single-threaded (:func:`single_threaded_learner`) with Adam's ``foreach``
+    updates (the same numbers as its per-tensor loop)."""
     if algo not in ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
     hp = dict(hyperparameters)
-    policy_kwargs = {"net_arch": list(hp.pop("net_arch"))}
+    single_threaded_learner()
+    # foreach: one call per update for all of a network's tensors instead of a Python loop over them
+    policy_kwargs = {"net_arch": list(hp.pop("net_arch")), "optimizer_kwargs": {"foreach": True}}
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):

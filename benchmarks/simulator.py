@@ -6,8 +6,10 @@ backward pass relative to the forward one.
 
 Prints node-updates per second (num_envs x nodes x internal steps / s) for batches of 1, 16
 and 256 risers, and the microseconds one riser takes to advance 0.1 s at the default grid
-(100 elements, dt = 0.01 s: 10 internal steps). Each figure is the best of ``--repeats``
-timed runs (the least disturbed by other load on a shared machine).
+(100 elements, dt = 0.01 s: 10 internal steps), through ``RiserSimulator.advance`` and through
+the numba kernel's plain loop called directly (the ratio is the cost of the Python around it).
+Each figure is the best of ``--repeats`` timed runs (the least disturbed by other load on a
+shared machine).
 """
 
 from __future__ import annotations
@@ -23,14 +25,31 @@ from riser_gym import RiserSimulator
 from riser_gym.simulator import PARALLEL_THRESHOLD
 
 
-def best_seconds_per_advance(sim: RiserSimulator, repeats: int, min_time: float = 0.2) -> float:
+def best_seconds_per_advance(sim: RiserSimulator, repeats: int, min_time: float = 0.2, kernel: bool = False) -> float:
+    """Seconds per ``sim.advance(force, 0.1)``, best of ``repeats``; with ``kernel``, per call of
+    the numba kernel itself on the simulator's arrays (the scheme's plain compiled loop, with no
+    Python around it: what ``advance`` costs at best)."""
     force = np.zeros((sim.num_envs, 3))
-    sim.advance(force, 0.1)  # compile / warm up
+    if kernel:
+        from riser_gym import _kernel
+
+        state = (sim._x, sim._v, sim._force, sim._steps, sim._finite, sim._rows, sim._profile)
+        loop = _kernel.advance_parallel if sim.num_envs >= PARALLEL_THRESHOLD else _kernel.advance_serial
+        n_steps = sim.steps_for(0.1)
+
+        def advance():
+            loop(*state, force, n_steps, sim.dt, sim.h, False)
+    else:
+
+        def advance():
+            sim.advance(force, 0.1)
+
+    advance()  # compile / warm up
     calls = 1
     while True:  # size the inner loop so that one timing lasts at least min_time
         start = time.perf_counter()
         for _ in range(calls):
-            sim.advance(force, 0.1)
+            advance()
         if time.perf_counter() - start >= min_time:
             break
         calls *= 2
@@ -39,7 +58,7 @@ def best_seconds_per_advance(sim: RiserSimulator, repeats: int, min_time: float 
         sim.reset()
         start = time.perf_counter()
         for _ in range(calls):
-            sim.advance(force, 0.1)
+            advance()
         best = min(best, (time.perf_counter() - start) / calls)
     return best
 
@@ -68,9 +87,16 @@ def main() -> None:
             f"{num_envs:>8} | {rates['numba']:>16.3g} | {rates['numpy']:>16.3g} | "
             f"{rates['numba'] / rates['numpy']:>5.1f}x"
         )
+    sim = RiserSimulator()
+    plain = min(best_seconds_per_advance(sim, args.repeats, kernel=True) for _ in range(2))
+    advance = min(best_seconds_per_advance(sim, args.repeats) for _ in range(2))
     print(
         f"one riser advancing 0.1 s: numba {single['numba'] * 1e6:.1f} us, numpy {single['numpy'] * 1e6:.1f} us "
         f"({single['numpy'] / single['numba']:.1f}x)"
+    )
+    print(
+        f"one riser advancing 0.1 s, measured in turn: RiserSimulator.advance {advance * 1e6:.1f} us, the numba "
+        f"kernel's plain loop alone {plain * 1e6:.1f} us ({advance / plain:.2f}x)"
     )
     if not args.no_torch:
         torch_rows(args.repeats)

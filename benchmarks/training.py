@@ -12,20 +12,30 @@ steps/s, the time in the env's ``step``/``reset`` against the rest (the policy's
 passes while collecting, and the gradient updates), and, side by side, the env alone under
 random actions at the same batch size (the ceiling a learner could reach). Figures, not
 assertions: the machine is shared and noisy.
+
+``--baseline`` also trains each with the libraries' default learner settings (torch's and numba's
+default threads, Adam's per-tensor loop) in place of :func:`agents.factory.make_model`'s
+(:func:`agents.factory.single_threaded_learner`, Adam's ``foreach``), which compute the same
+numbers, and prints the speed-up; ``--repeats`` keeps the best of several runs of each, the runs
+taking turns.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
+import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
 from agents.config import ALGORITHMS, OFF_POLICY, default_hyperparameters
 from agents.factory import make_model, make_vec_env
 
 ENV = "RiserVessel3D-v1"
+#: Torch's intra-op threads before anything here changes them (its default: one per core).
+DEFAULT_TORCH_THREADS = torch.get_num_threads()
 
 
 class TimedVecEnv(VecEnvWrapper):
@@ -61,9 +71,26 @@ def env_alone(n_envs: int, steps: int) -> float:
     return len(actions) * n_envs / (time.perf_counter() - start)
 
 
-def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> dict:
+def library_defaults(model) -> None:
+    """Undo :func:`agents.factory.make_model`'s learner settings on ``model``: torch's and numba's
+    default thread counts, and Adam's per-tensor loop (``foreach=None``: torch's choice on CPU)."""
+    import numba
+
+    torch.set_num_threads(DEFAULT_TORCH_THREADS or os.cpu_count())
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    owners = (model.policy, getattr(model, "actor", None), getattr(model, "critic", None))
+    optimizers = [owner.optimizer for owner in owners if getattr(owner, "optimizer", None) is not None]
+    if getattr(model, "ent_coef_optimizer", None) is not None:
+        optimizers.append(model.ent_coef_optimizer)
+    for optimizer in optimizers:
+        for group in optimizer.param_groups:
+            group["foreach"] = None
+
+
+def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None, baseline: bool = False) -> dict:
     """Train for about ``steps`` env steps; with ``recipe`` (:func:`agents.recipes.load_recipe`)
-    its n_envs, env stack, hyperparameters and zero-initialised head."""
+    its n_envs, env stack, hyperparameters and zero-initialised head; with ``baseline``, under
+    :func:`library_defaults`."""
     repeat, zero_init = 1, False
     if recipe is None:
         venv = TimedVecEnv(make_vec_env(ENV, n_envs))
@@ -84,6 +111,8 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None) -> 
     if not on_policy:
         hp["learning_starts"] = min(hp.get("learning_starts", 0), 1000)
     model = make_model(algo, venv, hp, seed=0, tensorboard_log=None, zero_init=zero_init)
+    if baseline:
+        library_defaults(model)
     warm_up = n_envs * hp.get("n_steps", 256) if on_policy else 2000
     model.learn(total_timesteps=warm_up)  # compile, allocate
     venv.seconds = 0.0
@@ -102,8 +131,13 @@ def main(argv=None) -> None:
     parser.add_argument(
         "--recipe", action="store_true", help="train with each algorithm's from-scratch recipe (its own n_envs)"
     )
+    parser.add_argument(
+        "--baseline", action="store_true", help="also train with the libraries' default learner settings"
+    )
+    parser.add_argument("--repeats", type=int, default=1, help="runs of each measurement; the best is reported")
     args = parser.parse_args(argv)
-    print(f"{'algo':>8} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}")
+    header = f"{'algo':>8} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}"
+    print(header + (f" {'defaults [steps/s]':>19} {'speed-up':>8}" if args.baseline else ""))
     for algo in args.algos:
         recipe = None
         if args.recipe:
@@ -115,13 +149,20 @@ def main(argv=None) -> None:
             steps = args.steps if on_policy else max(2000, args.steps // 8)  # off-policy is ~10x slower
             if recipe and not on_policy:
                 steps *= recipe.get("action_repeat", 1)  # as many gradient steps as without repeat
-            result = training(algo, n, steps, recipe)
+            runs: dict[bool, list[dict]] = {False: [], True: []}
+            for _ in range(args.repeats):
+                for baseline in (True, False) if args.baseline else (False,):
+                    runs[baseline].append(training(algo, n, steps, recipe, baseline=baseline))
+            result = max(runs[False], key=lambda r: r["steps_per_s"])
             alone = env_alone(n, steps)
-            print(
+            line = (
                 f"{algo:>8} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
-                f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}",
-                flush=True,
+                f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}"
             )
+            if args.baseline:
+                before = max(r["steps_per_s"] for r in runs[True])
+                line += f" {before:>19.0f} {result['steps_per_s'] / before:>7.2f}x"
+            print(line, flush=True)
 
 
 if __name__ == "__main__":

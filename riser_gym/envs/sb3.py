@@ -118,6 +118,16 @@ class RiserVesselSB3VecEnv(VecEnv):
             live = ~done
             skip = done if done.any() else None
             step = self.task.step(self._period_action(target, period), self._generators, skip=skip)
+            if skip is None:  # every env steps on: the period's arrays whole, no masks
+                obs, terminated, truncated = step[0], step[2], step[3]
+                reward += step[1]
+                for key, value in step[4].items():
+                    if key in COST_KEYS:
+                        info[key] += value
+                    else:
+                        info[key] = value
+                done = terminated | truncated
+                continue
             obs[live] = step[0][live]
             reward[live] += step[1][live]
             terminated[live], truncated[live] = step[2][live], step[3][live]
