@@ -309,18 +309,18 @@ def single_threaded_learner() -> None:
     The agents' networks are small (two hidden layers of 64, batches of 256): an intra-op thread
     pool costs more in fork and join than it gains, and on a shared machine every barrier waits
     for a thread that another process has descheduled (``benchmarks/training.py --baseline``
-    measures both). Numba's OpenMP threading layer shares the OpenMP runtime with torch and sets
-    its thread count back whenever the simulator's multi-threaded kernel runs (from
-    ``PARALLEL_THRESHOLD`` envs), so that kernel is held to one thread too. The arithmetic, and
-    so every number of a run, is the same as with the default threads.
+    measures both). The simulator then steps its batch with the serial kernel. Numba's OpenMP
+    threading layer shares the OpenMP runtime with torch and sets torch's thread count back to
+    one per core when it starts, so it is started (and held to one thread) before torch is set.
+    The arithmetic, and so every number of a run, is the same as with the default threads.
 
     Torch's setting is the process's, numba's the calling thread's; both stay after training.
     """
     import numba
     import torch
 
-    torch.set_num_threads(1)
     numba.set_num_threads(1)
+    torch.set_num_threads(1)
 
 
 def make_model(

@@ -41,7 +41,8 @@ __all__ = ["RiserSimulator", "stable_dt"]
 DT_SAFETY = 0.9
 #: ``dt=None`` picks a step that divides this [s], so common control periods are whole multiples.
 DT_QUANTUM = 0.01
-#: Batches at least this large use the multi-threaded kernel.
+#: Batches at least this large use the multi-threaded kernel (where numba may use more than one
+#: thread: ``numba.set_num_threads(1)`` selects the serial one, which is cached on disk).
 PARALLEL_THRESHOLD = 8
 #: A ``dt`` is refused above this fraction of the stability bound: exactly at the bound the
 #: scheme is marginal and the nonlinear stiffening tips it over (the paper's case at
@@ -330,7 +331,8 @@ class RiserSimulator:
             return
         from riser_gym import _kernel
 
-        kernel = _kernel.advance_parallel if self.num_envs >= PARALLEL_THRESHOLD else _kernel.advance_serial
+        parallel = self.num_envs >= PARALLEL_THRESHOLD and _kernel.nb.get_num_threads() > 1
+        kernel = _kernel.advance_parallel if parallel else _kernel.advance_serial
         kernel(
             self._x,
             self._v,
