@@ -132,6 +132,27 @@ def test_untrained_residual_agent_starts_exactly_at_the_adaptive_law(algo):
     assert np.abs(random_head.predict(obs, deterministic=True)[0]).max() > 1e-4  # the check can fail
 
 
+def test_training_is_single_threaded_with_foreach_adam_even_after_a_parallel_sized_batch():
+    """make_model holds torch and numba to one thread (agents.factory.single_threaded_learner): a
+    batch of the simulator's parallel size must not set torch back to one thread per core."""
+    import numba
+    import torch
+
+    from agents.config import default_hyperparameters
+    from agents.factory import make_model
+    from riser_gym.simulator import PARALLEL_THRESHOLD
+
+    torch.get_num_threads()  # torch's thread pool already started, as in a process that used torch
+    venv = make_vec_env(ENV, PARALLEL_THRESHOLD, SHORT)
+    model = make_model("sac", venv, default_hyperparameters("sac", ENV), seed=0, tensorboard_log=None)
+    venv.reset()
+    venv.step(np.zeros((PARALLEL_THRESHOLD, 3), dtype=np.float32))
+    model.learn(total_timesteps=2 * PARALLEL_THRESHOLD)
+    assert torch.get_num_threads() == 1 and numba.get_num_threads() == 1
+    for optimizer in (model.actor.optimizer, model.critic.optimizer):
+        assert all(group["foreach"] for group in optimizer.param_groups)
+
+
 def test_residual_correction_changes_the_force_by_alpha_limits():
     wrapped = ResidualVecEnv(make_vec_env(ENV, 2, SHORT), alpha=0.25)
     obs = wrapped.reset()
