@@ -66,7 +66,20 @@ RECORDINGS = {
         (("python", "benchmarks/simulator.py"),), ("riser_gym", "benchmarks/simulator.py"), "docs/simulator.md"
     ),
     "training": Recording(
-        (("python", "benchmarks/training.py", "--recipe", "--algos", "ppo", "sac", "td3"),),
+        (
+            (
+                "python",
+                "benchmarks/training.py",
+                "--recipe",
+                "--algos",
+                "ppo",
+                "sac",
+                "td3",
+                "--baseline",
+                "--steps",
+                "32768",
+            ),
+        ),
         ("riser_gym", "agents", "benchmarks/training.py"),
         "docs/training.md",
     ),
