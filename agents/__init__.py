@@ -12,7 +12,7 @@ import importlib
 #: Each public name and the submodule that defines it.
 _EXPORTS = {
     "ALGORITHMS": "agents.config",
-    "default_hyperparameters": "agents.config",
+    "RunConfig": "agents.run",
     "POLICY_NAMES": "agents.factory",
     "load_policy": "agents.factory",
     "make_model": "agents.factory",

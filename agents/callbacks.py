@@ -18,7 +18,7 @@ from agents import checkpoints, rundir
 from agents.checkpoints import env_state
 from agents.config import OFF_POLICY
 from agents.evaluation import run_episodes
-from agents.factory import POLICY_NAMES, ActionRepeatPolicy, agent_stack, make_vec_env
+from agents.factory import POLICY_NAMES, evaluation_stack, make_vec_env
 
 __all__ = ["RunCallback", "atomic_model_save", "random_state", "set_random_state"]
 
@@ -54,13 +54,13 @@ class RunCallback(BaseCallback):
     resumed from one repeats the uninterrupted run exactly.
 
     Args:
-        config: the run's config (``train.py``'s).
+        config: the run's :class:`agents.run.RunConfig`.
         run_dir: the run directory.
         history: the evaluations so far (a resumed run's, from its checkpoint).
         stop: anything with a ``signum`` attribute, ``None`` until a stop is asked for.
     """
 
-    def __init__(self, config: dict, run_dir: Path, history: list[dict], stop) -> None:
+    def __init__(self, config, run_dir: Path, history: list[dict], stop) -> None:
         super().__init__()
         self.config, self.run_dir, self.stop = config, Path(run_dir), stop
         self.history = list(history)
@@ -72,8 +72,8 @@ class RunCallback(BaseCallback):
 
     def _on_training_start(self) -> None:
         done = self.num_timesteps
-        self.next_eval = (done // self.config["eval_freq"] + 1) * self.config["eval_freq"]
-        self.next_checkpoint = (done // self.config["checkpoint_freq"] + 1) * self.config["checkpoint_freq"]
+        self.next_eval = (done // self.config.eval_freq + 1) * self.config.eval_freq
+        self.next_checkpoint = (done // self.config.checkpoint_freq + 1) * self.config.checkpoint_freq
         self.rng_snapshot = random_state(self.model)
         learn_step = self.model.train
 
@@ -88,7 +88,7 @@ class RunCallback(BaseCallback):
 
     def _on_rollout_start(self) -> None:
         if self.num_timesteps >= self.next_checkpoint or self.stop.signum is not None:
-            every = self.config["checkpoint_freq"]
+            every = self.config.checkpoint_freq
             self.next_checkpoint = (self.num_timesteps // every + 1) * every
             self.checkpoint()
         if self.stop.signum is not None:
@@ -103,28 +103,25 @@ class RunCallback(BaseCallback):
             rundir.CHECKPOINT_RANDOM: lambda path: path.write_bytes(pickle.dumps(self.rng_snapshot)),
             rundir.CHECKPOINT_EVALUATIONS: lambda path: path.write_text(json.dumps(self.history, indent=1)),
         }
-        if self.config["algo"] in OFF_POLICY:
+        if self.config.algo in OFF_POLICY:
             parts[rundir.CHECKPOINT_REPLAY_BUFFER] = model.save_replay_buffer
         written = checkpoints.write_checkpoint(self.run_dir / rundir.CHECKPOINTS, self.num_timesteps, parts)
         self.last_checkpoint = written.steps
 
     def _evaluate(self) -> None:
-        k = self.config["eval_episodes"]
-        kwargs = dict(env_kwargs=self.config["env_kwargs"])
+        k = self.config.eval_episodes
+        kwargs = dict(env_kwargs=self.config.env_kwargs)
         if self.baseline_score is None:
-            venv = make_vec_env(self.config["env"], k, **kwargs)
-            metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, self.config["eval_seed"])
+            venv = make_vec_env(self.config.env, k, **kwargs)
+            metrics, _ = run_episodes(POLICY_NAMES["adaptive"].from_env(venv), venv, self.config.eval_seed)
             self.baseline_score = float(np.mean(metrics["score"]))
-        venv = make_vec_env(self.config["env"], k, **agent_stack(self.config), **kwargs)
+        policy, venv = evaluation_stack(self.model, self.config, k)
         training_norm = self.model.get_vec_normalize_env()
-        if training_norm is not None and self.config["normalize"]:  # evaluate with the statistics learnt so far
+        if training_norm is not None and self.config.normalize:  # evaluate with the statistics learnt so far
             eval_norm = unwrap_vec_normalize(venv)
             eval_norm.obs_rms = copy.deepcopy(training_norm.obs_rms)
             eval_norm.training = False
-        repeat = self.config.get("action_repeat", 1)
-        ramp = self.config.get("action_ramp", False)
-        policy = ActionRepeatPolicy(self.model, repeat, ramp) if repeat > 1 else self.model
-        metrics, _ = run_episodes(policy, venv, self.config["eval_seed"])
+        metrics, _ = run_episodes(policy, venv, self.config.eval_seed)
         score = float(np.mean(metrics["score"]))
         relative = score / self.baseline_score
         self.logger.record("eval/score", score)
@@ -150,13 +147,13 @@ class RunCallback(BaseCallback):
             return False
         # the last evaluation waits for the end of training, so that it scores the final model
         # (after PPO's last update, which follows the rollout's last step)
-        if self.num_timesteps >= self.next_eval and self.num_timesteps < self.config["timesteps"]:
-            self.next_eval = (self.num_timesteps // self.config["eval_freq"] + 1) * self.config["eval_freq"]
+        if self.num_timesteps >= self.next_eval and self.num_timesteps < self.config.timesteps:
+            self.next_eval = (self.num_timesteps // self.config.eval_freq + 1) * self.config.eval_freq
             self._evaluate()
         # the budget is exact: an on-policy rollout that would run past it is cut short (and
         # not learnt from); SB3 would otherwise finish it and overshoot by up to n_steps * n_envs
         rollout_step, rollout_steps = self.locals.get("n_steps"), self.locals.get("n_rollout_steps")
-        if self.num_timesteps >= self.config["timesteps"] and rollout_step is not None and rollout_steps is not None:
+        if self.num_timesteps >= self.config.timesteps and rollout_step is not None and rollout_steps is not None:
             return rollout_step + 1 >= rollout_steps
         return True
 

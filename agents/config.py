@@ -1,9 +1,9 @@
-"""Default hyperparameters of every algorithm, in one readable place.
+"""The hyperparameters each algorithm takes, with their types and ranges: the schema only.
 
-Each algorithm has a frozen dataclass of the SB3 constructor arguments we set; anything
-not listed is SB3's default. ``train.py --hp key=value`` overrides any field. The values
-were chosen for this 2-core machine: small MLPs, short rollouts, a modest replay buffer.
-Per-task changes live in ``TASK_OVERRIDES``.
+Each algorithm has a frozen dataclass naming the SB3 constructor arguments (and policy keyword
+arguments) a run may set; their values are the recipes' (``agents/hyperparams/<algo>.yml``, the
+only place tuned values live), ``train.py --hp key=value`` overrides any of them, and a field a
+run does not set takes SB3's default (``train.py --no-recipe``: the library's defaults).
 """
 
 from __future__ import annotations
@@ -17,8 +17,6 @@ __all__ = [
     "ALGORITHMS",
     "OFF_POLICY",
     "POLICIES",
-    "RESIDUAL_ALPHA",
-    "TASK_OVERRIDES",
     "check_hyperparameters",
     "default_hyperparameters",
     "parse_overrides",
@@ -27,25 +25,24 @@ __all__ = [
 
 @dataclass(frozen=True)
 class PPOConfig:
-    learning_rate: float = 1e-4  # 3e-4 drifted away from the best residual policy (results/README.md)
-    n_steps: int = 256  # per env: 8 envs x 256 = 2048 transitions per update
-    batch_size: int = 256
-    n_epochs: int = 10
-    gamma: float = 0.99
-    gae_lambda: float = 0.95
-    clip_range: float = 0.2
-    ent_coef: float = 0.0
-    log_std_init: float = -2.0  # a quiet start: residual corrections begin small
+    learning_rate: float
+    n_steps: int  # per env
+    batch_size: int
+    n_epochs: int
+    gamma: float
+    gae_lambda: float
+    clip_range: float
+    ent_coef: float
+    log_std_init: float  # a policy keyword
     # generalised state-dependent exploration: noise that is a smooth function of the state
     # (resampled every sde_sample_freq steps, -1: once per rollout), not white noise, which the
     # rate cost |a - a_prev|^2 would charge at every step
-    use_sde: bool = True
-    sde_sample_freq: int = -1
-    # tanh-squash the action (SB3 allows it with gSDE): an unsquashed mean drifts past the
-    # action bounds, where clipping hides it from the gradient (measured: PPO from scratch on
-    # the nominal task saturates 55-81 % of its steps after 1M steps, then crashes)
-    squash_output: bool = False
-    net_arch: tuple[int, ...] = (64, 64)
+    use_sde: bool
+    sde_sample_freq: int
+    # tanh-squash the action (a policy keyword; SB3 allows it with gSDE): an unsquashed mean can
+    # drift past the action bounds, where clipping hides it from the gradient
+    squash_output: bool
+    net_arch: tuple[int, ...]  # a policy keyword
 
 
 @dataclass(frozen=True)
@@ -53,46 +50,46 @@ class PPOLSTMConfig(PPOConfig):
     """sb3-contrib's RecurrentPPO (``MlpLstmPolicy``): PPO with an LSTM before the actor's (and
     the critic's) MLP, for the task's partial observation (boundary sensing only)."""
 
-    lstm_hidden_size: int = 64
-    n_lstm_layers: int = 1
-    shared_lstm: bool = False  # each of actor and critic has its own LSTM (enable_critic_lstm)
+    lstm_hidden_size: int
+    n_lstm_layers: int
+    shared_lstm: bool  # False: each of actor and critic has its own LSTM (enable_critic_lstm)
 
 
 @dataclass(frozen=True)
 class SACConfig:
-    learning_rate: float = 3e-4
-    buffer_size: int = 200_000
-    learning_starts: int = 2_000
-    batch_size: int = 256
-    tau: float = 0.005
-    gamma: float = 0.99
-    train_freq: int = 1
-    gradient_steps: int = 2  # per vector step (8 transitions)
-    ent_coef: str = "auto"
-    target_entropy: float = -3.0  # SB3's "auto" for 3-D actions; lower means quieter exploration
-    log_std_init: float = -3.0
-    use_sde: bool = False  # see PPOConfig
-    sde_sample_freq: int = -1
-    net_arch: tuple[int, ...] = (64, 64)
+    learning_rate: float
+    buffer_size: int
+    learning_starts: int
+    batch_size: int
+    tau: float
+    gamma: float
+    train_freq: int
+    gradient_steps: int  # per vector step
+    ent_coef: str  # "auto", "auto_<initial value>" or a number
+    target_entropy: float
+    log_std_init: float
+    use_sde: bool  # see PPOConfig
+    sde_sample_freq: int
+    net_arch: tuple[int, ...]
 
 
 @dataclass(frozen=True)
 class TD3Config:
-    learning_rate: float = 1e-3
-    buffer_size: int = 200_000
-    learning_starts: int = 2_000
-    batch_size: int = 256
-    tau: float = 0.005
-    gamma: float = 0.99
-    train_freq: int = 1
-    gradient_steps: int = 2
-    action_noise_std: float = 0.1  # Gaussian exploration noise, in action units
-    # target policy smoothing (SB3's defaults): the critic's target is evaluated at the target
-    # actor's action plus clipped noise of this std, in action units
-    target_policy_noise: float = 0.2
-    target_noise_clip: float = 0.5
-    policy_delay: int = 2  # critic updates per actor update
-    net_arch: tuple[int, ...] = (64, 64)
+    learning_rate: float
+    buffer_size: int
+    learning_starts: int
+    batch_size: int
+    tau: float
+    gamma: float
+    train_freq: int
+    gradient_steps: int
+    action_noise_std: float  # Gaussian exploration noise, in action units (none if not set)
+    # target policy smoothing: the critic's target is evaluated at the target actor's action
+    # plus clipped noise of this std, in action units
+    target_policy_noise: float
+    target_noise_clip: float
+    policy_delay: int  # critic updates per actor update
+    net_arch: tuple[int, ...]
 
 
 ALGORITHMS = {"ppo": PPOConfig, "ppo_lstm": PPOLSTMConfig, "sac": SACConfig, "td3": TD3Config}
@@ -101,26 +98,14 @@ OFF_POLICY = ("sac", "td3")
 #: The SB3 policy of each algorithm (rl-zoo3's ``policy`` key of a recipe entry).
 POLICIES = {"ppo": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy", "sac": "MlpPolicy", "td3": "MlpPolicy"}
 
-#: Default residual size ``alpha`` (a fraction of the force limits) per algorithm, chosen by the
-#: short searches reported in results/README.md: PPO with gSDE improves steadily at 0.5; SAC and
-#: TD3 made the law worse at 0.2 from their first evaluations (TD3's deterministic actor runs to
-#: the residual's bounds: results/diagnostics/residual_offpolicy/), so they take 0.1.
-RESIDUAL_ALPHA = {"ppo": 0.5, "ppo_lstm": 0.5, "sac": 0.1, "td3": 0.1}
 
-#: Per-task changes to the defaults: {env_id: {algo: {field: value}}}.
-TASK_OVERRIDES: dict[str, dict[str, dict]] = {
-    "RiserVessel3DRandom-v1": {"ppo": {"ent_coef": 0.001}},
-}
+def default_hyperparameters(algo: str, env_id: str, residual: bool = False) -> dict:
+    """The hyperparameters of the recipe of ``algo`` for ``env_id`` (:func:`agents.recipes.load_recipe`)."""
+    from agents.recipes import load_recipe
 
-
-def default_hyperparameters(algo: str, env_id: str) -> dict:
-    """The defaults of ``algo`` on ``env_id`` as a plain (JSON-safe) dict."""
     if algo not in ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
-    values = dataclasses.asdict(ALGORITHMS[algo]())
-    values.update(TASK_OVERRIDES.get(env_id, {}).get(algo, {}))
-    values["net_arch"] = list(values["net_arch"])
-    return values
+    return dict(load_recipe(algo, env_id, residual)["hyperparameters"])
 
 
 def parse_overrides(algo: str, items: list[str]) -> dict:
@@ -131,22 +116,24 @@ def parse_overrides(algo: str, items: list[str]) -> dict:
         key, sep, raw = item.partition("=")
         if not sep or key not in fields:
             raise ValueError(f"--hp expects key=value with key one of {sorted(fields)} for {algo}, got {item!r}")
-        default = getattr(ALGORITHMS[algo](), key)
+        kind = str(fields[key].type)  # the annotation's text (``from __future__ import annotations``)
         try:
-            if isinstance(default, tuple):
+            if kind.startswith("tuple"):
                 value = [int(v) for v in json.loads(raw)] if raw.startswith("[") else [int(v) for v in raw.split(",")]
-            elif isinstance(default, bool):
+            elif kind == "bool":
                 if raw.lower() not in _BOOLEANS:
                     raise ValueError
                 value = _BOOLEANS[raw.lower()]
-            elif isinstance(default, int):
+            elif kind == "int":
                 value = int(raw)
-            elif isinstance(default, float):
+            elif kind == "float":
                 value = float(raw)
             else:
                 value = raw
         except ValueError:
-            raise ValueError(f"--hp {key} expects a {type(default).__name__}, got {raw!r}") from None
+            raise ValueError(
+                f"--hp {key} expects a {'tuple' if kind.startswith('tuple') else kind}, got {raw!r}"
+            ) from None
         out[key] = value
     check_hyperparameters(algo, out)
     return out

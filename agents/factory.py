@@ -12,7 +12,7 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStac
 
 from agents.config import ALGORITHMS, POLICIES
 from agents.residual import ResidualVecEnv
-from agents.rundir import BEST_MODEL, BEST_NORMALIZER, CONFIG, FINAL_MODEL, FINAL_NORMALIZER
+from agents.rundir import CONFIG
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
 
@@ -21,6 +21,8 @@ __all__ = [
     "ActionRepeatPolicy",
     "ActionScaleVecEnv",
     "algorithm_class",
+    "evaluation_policy",
+    "evaluation_stack",
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
@@ -176,21 +178,6 @@ def make_vec_env(
     elif normalize or normalize_reward:
         venv = VecNormalize(venv, norm_obs=normalize, norm_reward=normalize_reward, clip_obs=10.0, gamma=gamma)
     return venv
-
-
-def agent_stack(config: dict) -> dict:
-    """The agent-side settings of :func:`make_vec_env` that a run's ``config.json`` fixes: the
-    same stack in training, in the periodic evaluation and in ``evaluate.py``."""
-    return {
-        "residual": config["residual"],
-        "alpha": config["alpha"],
-        "history": config["history"],
-        "normalize": config.get("normalize", False),
-        "smoothing": config.get("smoothing", 0.0),
-        "base": config.get("base", "adaptive"),
-        "previous_action": config.get("previous_action", False),
-        "action_scale": config.get("action_scale", 1.0),
-    }
 
 
 class RatePenaltyVecEnv(VecEnvWrapper):
@@ -350,20 +337,21 @@ def make_model(
     if algo not in ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
     hp = dict(hyperparameters)
-    policy_kwargs = {"net_arch": list(hp.pop("net_arch"))}
+    policy_kwargs = {}  # the hyperparameters that are policy keywords; those not given are SB3's
+    if "net_arch" in hp:
+        policy_kwargs["net_arch"] = list(hp.pop("net_arch"))
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):
         policy_kwargs["squash_output"] = True
     if algo == "ppo_lstm":
-        shared = hp.pop("shared_lstm")
-        policy_kwargs.update(
-            lstm_hidden_size=hp.pop("lstm_hidden_size"),
-            n_lstm_layers=hp.pop("n_lstm_layers"),
-            shared_lstm=shared,
-            enable_critic_lstm=not shared,
-        )
-    if algo == "td3":
+        for key in ("lstm_hidden_size", "n_lstm_layers"):
+            if key in hp:
+                policy_kwargs[key] = hp.pop(key)
+        if "shared_lstm" in hp:
+            shared = hp.pop("shared_lstm")
+            policy_kwargs.update(shared_lstm=shared, enable_critic_lstm=not shared)
+    if algo == "td3" and "action_noise_std" in hp:
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
@@ -392,46 +380,66 @@ def read_run_config(run_dir: str | Path) -> dict:
 
 def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
     """``(run_dir, model_zip, normaliser_or_None)`` of a ``train.py`` run directory (its best
-    model if it kept one, else its final model) or of an SB3 model zip inside a run directory
-    (``best_model.zip``, ``final_model.zip`` or any other zip there), with clear errors when
-    the run's ``config.json`` or a normaliser the run needs is missing."""
+    policy, :meth:`agents.rundir.RunDir.best_policy`) or of an SB3 model zip inside a run
+    directory, with clear errors when the run's ``config.json`` or a normaliser the run needs is
+    missing."""
+    from agents.rundir import RunDir
+
     path = Path(name)
     if path.suffix == ".zip":
         if not path.is_file():
             raise ValueError(f"no model zip {path}")
-        run_dir, model_path = path.parent, path
+        run_dir, model = path.parent, path
         if not (run_dir / CONFIG).is_file():
             raise ValueError(
                 f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
                 "env stack it was trained on"
             )
     elif path.is_dir():
-        run_dir = path
+        run_dir, model = path, None
         read_run_config(run_dir)
-        model_path = next((run_dir / f for f in (BEST_MODEL, FINAL_MODEL) if (run_dir / f).is_file()), None)
-        if model_path is None:
-            raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     else:
         raise ValueError(
             f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "
             f"zip, got {str(name)!r}"
         )
-    stem = model_path.name.removesuffix(".zip")
-    candidates = {BEST_MODEL.removesuffix(".zip"): BEST_NORMALIZER, FINAL_MODEL.removesuffix(".zip"): FINAL_NORMALIZER}
-    stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
-    config = read_run_config(run_dir)
-    if config.get("normalize", False) and not stats.is_file():
-        raise ValueError(
-            f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
-            f"be beside it in {run_dir}"
-        )
-    return run_dir, model_path, stats if stats.is_file() else None
+    model_path, stats = RunDir(run_dir).best_policy(model)
+    return run_dir, model_path, stats
+
+
+def evaluation_policy(model, config):
+    """The policy that runs ``model`` of the run ``config`` (a :class:`agents.run.RunConfig`) on
+    the 0.1 s task: the model itself, or under action repeat :class:`ActionRepeatPolicy`, which
+    decides, holds and ramps as training did."""
+    if config.action_repeat > 1:
+        return ActionRepeatPolicy(model, config.action_repeat, config.action_ramp)
+    return model
+
+
+def evaluation_stack(
+    model, config, n_envs: int, env_id: str | None = None, env_kwargs: dict | None = None, normalize_stats=None
+):
+    """``(policy, venv)`` that score ``model`` of the run ``config`` on ``n_envs`` envs of
+    ``env_id`` (the run's by default) with ``env_kwargs`` (the run's by default): the run's
+    agent-side stack without its training-only parts, and :func:`evaluation_policy`. The one
+    builder of the periodic evaluation (:class:`agents.callbacks.RunCallback`) and of
+    ``evaluate.py`` (:func:`load_policy`); ``normalize_stats``: a saved normaliser to load."""
+    venv = make_vec_env(
+        env_id or config.env,
+        n_envs,
+        config.env_kwargs if env_kwargs is None else env_kwargs,
+        normalize_stats=normalize_stats,
+        **config.agent_stack,
+    )
+    return evaluation_policy(model, config), venv
 
 
 def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = None):
     """``(policy, venv)`` for a baseline name (``zero, pd, sgn, adaptive, ...``), a run directory
     of ``train.py`` or an SB3 model zip in one (:func:`model_files`), with the env stack the
     policy expects."""
+    from agents.run import RunConfig
+
     if name in POLICY_NAMES:
         venv = make_vec_env(env_id, n_envs, env_kwargs)
         return POLICY_NAMES[name].from_env(venv), venv
@@ -441,11 +449,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
         venv = make_vec_env(env_id, n_envs, env_kwargs)
         return APGPolicy.load(name, venv), venv
     run_dir, model_path, stats = model_files(name)
-    config = read_run_config(run_dir)
-    merged_kwargs = dict(config.get("env_kwargs") or {})
-    merged_kwargs.update(env_kwargs or {})
-    venv = make_vec_env(env_id, n_envs, merged_kwargs, normalize_stats=stats, **agent_stack(config))
-    model = algorithm_class(config["algo"]).load(model_path, device="cpu")
-    repeat = int(config.get("action_repeat", 1))
-    ramp = bool(config.get("action_ramp", False))
-    return (ActionRepeatPolicy(model, repeat, ramp) if repeat > 1 else model), venv
+    config = RunConfig.load(run_dir)
+    model = algorithm_class(config.algo).load(model_path, device="cpu")
+    merged_kwargs = {**config.env_kwargs, **(env_kwargs or {})}
+    return evaluation_stack(model, config, n_envs, env_id, merged_kwargs, normalize_stats=stats)

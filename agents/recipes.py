@@ -2,8 +2,9 @@
 
 One entry per registered id (from scratch: the task's id; residual: the task's residual id,
 ``riser_gym.RESIDUAL_ENV_IDS``), with a ``default`` entry where one is given. rl-zoo3 reads the
-files as they are (``--conf-file``); ``train.py --recipe`` reads the same entries through
-:func:`load_recipe`, which turns them into train.py's settings:
+files as they are (``--conf-file``); ``train.py`` reads the same entries through
+:func:`load_recipe` (unless ``--no-recipe``), which turns them into a run's settings
+(:meth:`agents.run.RunConfig.from_settings`):
 
 ===================================================  ==========================================
 entry                                                train.py
@@ -39,7 +40,8 @@ _RESIDUAL_KWARGS = ("alpha", "base", "smoothing")
 
 class Recipe(dict):
     """train.py settings (``{dest: value}``, ``hyperparameters`` among them) read from one
-    entry; ``source`` names the file and the entry."""
+    entry; ``source`` names the file and the entry (``agents/hyperparams/ppo.yml#RiserVessel3D-v1``,
+    recorded as a run's ``recipe``)."""
 
     source: str = ""
 
@@ -58,6 +60,14 @@ def recipe_key(env_id: str, residual: bool) -> str:
         if env_id in ENV_IDS and kwargs == ENV_IDS[env_id]:
             return residual_id
     raise ValueError(f"no residual id for env {env_id!r}: a recipe exists for {sorted(RESIDUAL_ENV_IDS)}")
+
+
+def _display(path: Path) -> str:
+    """``path`` relative to the checkout (``agents/hyperparams/ppo.yml``), or its name if it is outside."""
+    try:
+        return path.resolve().relative_to(RECIPE_DIR.parents[1]).as_posix()
+    except ValueError:
+        return path.name
 
 
 def _literal(text, what: str):
@@ -135,7 +145,7 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
     if name is None:
         raise ValueError(f"{path} has no entry for {key} (and no default entry)")
     entry = dict(entries[name])
-    source = f"{path.name}: {name}"
+    source = f"{_display(path)}#{name}"
     from agents.config import POLICIES
 
     policy = POLICIES[algo]

@@ -25,6 +25,8 @@ __all__ = [
     "RUN_DIRS",
     "RUN_FILES",
     "RunConfigError",
+    "RunDir",
+    "RunExists",
     "check_run_config",
     "clear_run",
     "foreign_entries",
@@ -297,3 +299,96 @@ def clear_run(run_dir: str | Path) -> None:
         if (run_dir / name).is_dir():
             shutil.rmtree(run_dir / name)
     remove_stale_temporaries(run_dir)
+
+
+# ---------------------------------------------------------------------------------------------
+# the run directory as an object
+
+
+class RunExists(RuntimeError):
+    """The run directory holds a run that this command may not overwrite or resume."""
+
+
+class RunDir:
+    """A run directory: its files' paths, whether it holds a (finished) run, the ``--force``
+    clean-up of its own files only, and its best policy."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+
+    def __truediv__(self, name: str) -> Path:
+        return self.path / name
+
+    def __str__(self) -> str:
+        return str(self.path)
+
+    @property
+    def config_path(self) -> Path:
+        return self.path / CONFIG
+
+    def holds_run(self) -> bool:
+        """A run started here (its ``config.json`` is written first, after the marker)."""
+        return self.config_path.exists()
+
+    def is_finished(self, timesteps: int, n_envs: int) -> bool:
+        """The run trained its whole budget: ``summary.json`` (written last) says so."""
+        try:
+            summary = json.loads((self.path / SUMMARY).read_text())
+        except (OSError, ValueError):
+            return False
+        steps = summary.get("timesteps") if isinstance(summary, dict) else None
+        if not isinstance(steps, int) or isinstance(steps, bool):
+            return False  # a damaged summary: the run is resumed from its checkpoints
+        return (self.path / FINAL_MODEL).is_file() and steps >= timesteps - (n_envs - 1)
+
+    def check_force(self) -> None:
+        """``--force`` may clear this directory: it holds nothing but a run's files, and any
+        ``config.json`` in it is a run's (or the run's marker is there); else :class:`RunExists`
+        naming what is in the way (nothing is deleted)."""
+        if not self.path.is_dir():
+            return
+        foreign = foreign_entries(self.path)
+        if foreign:
+            more = f" (and {len(foreign) - 1} more)" if len(foreign) > 1 else ""
+            raise RunExists(
+                f"--force: {self.path} holds {foreign[0]}{more}, which no run of this project wrote: refusing to "
+                "delete it (choose another --out, or move it away)"
+            )
+        if self.config_path.exists() and not is_run_directory(self.path):
+            try:
+                read_run_config(self.path)
+                why = ""
+            except (ValueError, OSError) as error:
+                why = f" ({error})"
+            raise RunExists(
+                f"--force: {self.config_path} is not the config of a riser-gym run{why}: refusing to delete it"
+            )
+
+    def clear(self) -> None:
+        """Delete a previous run's files (:func:`clear_run`), after :meth:`check_force`."""
+        self.check_force()
+        clear_run(self.path)
+
+    def best_policy(self, model: str | Path | None = None) -> tuple[Path, Path | None]:
+        """``(model zip, normaliser or None)``: the run's best model if it kept one, else its
+        final model (or the zip ``model`` inside the run), with the normaliser saved beside it;
+        a ``ValueError`` if the run has no model yet or lacks a normaliser it needs."""
+        if model is None:
+            model_path = next((self.path / f for f in (BEST_MODEL, FINAL_MODEL) if (self.path / f).is_file()), None)
+            if model_path is None:
+                raise ValueError(f"{self.path} has no best_model.zip or final_model.zip yet")
+        else:
+            model_path = Path(model)
+        stem = model_path.name.removesuffix(".zip")
+        candidates = {
+            BEST_MODEL.removesuffix(".zip"): BEST_NORMALIZER,
+            FINAL_MODEL.removesuffix(".zip"): FINAL_NORMALIZER,
+        }
+        stats = self.path / candidates.get(stem, f"{stem}_vecnormalize.pkl")
+        config = read_run_config(self.path)
+        if config.get("normalize", False) and not stats.is_file():
+            raise ValueError(
+                f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
+                f"be beside it in {self.path}"
+            )
+        return model_path, stats if stats.is_file() else None

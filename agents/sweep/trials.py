@@ -126,23 +126,17 @@ _INCIDENTAL = ("out", "progress_bar", "versions", "command")
 
 
 def _validate_train(train: dict, hp: dict, name: str) -> dict:
-    """Parse the trial's command with ``train.py``'s own parser and checks (no work done);
-    return the run config the command would write (without its directory)."""
-    import contextlib
-    import io
+    """The run config the trial's ``train.py`` command would write (without its directory),
+    checked as ``train.py`` checks it (:meth:`agents.run.RunConfig.check`; no work done)."""
+    from agents.run import RunConfig
 
-    from agents.cli import train as train_script
-
-    stderr = io.StringIO()
-    argv = train_argv(train, hp, _NOWHERE)
+    settings = {key: value for key, value in train.items() if key not in ("force", "resume", "no_progress")}
     try:
-        with contextlib.redirect_stderr(stderr):
-            args = train_script.parse_args(argv)
-            config = train_script.validate(args, train_script.apply_recipe(args, argv) if args.recipe else None)
-    except SystemExit:
-        message = stderr.getvalue().strip().splitlines()
-        raise SpecError(f"trial {name}: {message[-1] if message else 'invalid train settings'}") from None
-    return config
+        config = RunConfig.from_settings({**settings, "out": str(_NOWHERE), "progress_bar": False}, hp)
+        config.check()
+    except ValueError as error:
+        raise SpecError(f"trial {name}: {error}") from None
+    return config.to_dict()
 
 
 def _validate_evaluate(trial: dict) -> None:
@@ -203,7 +197,8 @@ def check_existing(trial: dict, config: dict) -> None:
     settings: its ``trial.json`` the same settings (:data:`TRIAL_SETTINGS`), its ``config.json``
     (a train.py run there, the sweep's or not) the run config this trial's command writes
     (``config``); otherwise a :class:`SpecError` naming the trial and the settings that differ."""
-    from agents.rundir import CONFIG, RunConfigError, read_json, read_run_config
+    from agents.run import RunConfig
+    from agents.rundir import CONFIG, RunConfigError, read_json
 
     run_dir, name = Path(trial["dir"]), trial["name"]
     record = run_dir / TRIAL_RECORD
@@ -227,11 +222,10 @@ def check_existing(trial: dict, config: dict) -> None:
             )
     if (run_dir / CONFIG).is_file():
         try:
-            recorded = read_run_config(run_dir)
+            recorded = RunConfig.load(run_dir).to_dict()  # an older run's file migrated
         except RunConfigError as error:
             raise SpecError(f"trial {name}: {error}") from None
         here = _plain({k: v for k, v in config.items() if k not in _INCIDENTAL})
-        # a field that a run of an older train.py lacks had its default then: not compared
         theirs = {k: recorded[k] for k in here if k in recorded}
         here = {k: v for k, v in here.items() if k in theirs}
         differ = _differences(here, _plain(theirs))
@@ -266,7 +260,8 @@ def sweep_out_dir(spec: dict, out: str | Path | None = None) -> Path:
 
 def expand_trials(spec: dict, out: str | Path | None = None, validate: bool = True) -> list[dict]:
     """The grid's trials in a deterministic order (the product of the grid's lists, last key
-    fastest), each checked by ``train.py``'s parser before any work."""
+    fastest), each checked as ``train.py`` checks a run (:meth:`agents.run.RunConfig.check`)
+    before any work."""
     sweep_out = sweep_out_dir(spec, out)
     grid = spec.get("grid", {})
     tuned_entries = _read_tuned(spec)

@@ -534,7 +534,7 @@ def test_7_a_foreign_train_run_at_a_trials_directory_is_detected(tiny_run, tmp_p
     [
         ({"name": ".."}, "name must be a directory name"),
         ({"name": "a/b"}, "name must be a directory name"),
-        ({"grid": {"algo": ["ppo"], "base": [".."]}}, "invalid choice"),
+        ({"grid": {"algo": ["ppo"], "base": [".."]}}, "--base must be one of"),
         ({"evaluate": {"episodes": 1}}, "trial ppo: evaluate.episodes must be an integer in [2, 10000], got 1"),
         ({"evaluate": {"seed": -5}}, "trial ppo: evaluate.seed must be an integer in [0,"),
         ({"evaluate": {"policies": ["nosuch"]}}, "evaluate.policies: 'nosuch' is neither a baseline"),

@@ -30,7 +30,7 @@ def test_every_registered_id_has_a_complete_recipe(algo):
     for env_id in TASKS:
         for residual in (False, True):
             recipe = load_recipe(algo, env_id, residual)
-            assert recipe.source == f"{algo}.yml: {recipe_key(env_id, residual)}"
+            assert recipe.source == f"agents/hyperparams/{algo}.yml#{recipe_key(env_id, residual)}"
             assert set(recipe["hyperparameters"]) == fields, recipe.source
             assert ("alpha" in recipe) == residual
             if residual:
@@ -92,7 +92,7 @@ def test_train_recipe_fills_what_the_command_does_not_give(tmp_path):
     )
     config = _config(out / "config.json")
     recipe = load_recipe("ppo", "RiserVessel3DRandom-v1", False)
-    assert config["recipe"] == "ppo.yml: RiserVessel3DRandom-v1"
+    assert config["recipe"] == "agents/hyperparams/ppo.yml#RiserVessel3DRandom-v1"
     assert (config["n_envs"], config["timesteps"], config["hyperparameters"]["gamma"]) == (2, 512, 0.98)
     assert config["action_repeat"] == recipe["action_repeat"] == 10
     assert config["normalize"] and config["normalize_reward"] and config["zero_init"]
@@ -125,8 +125,8 @@ def test_a_recipes_task_kwargs_reach_the_env_and_given_ones_win(tmp_path, monkey
 
 def test_resume_refuses_recipe_for_a_run_started_without_one(tmp_path, capsys):
     out = tmp_path / "run"
-    args = ["--no-residual", "--n-envs", "2", "--timesteps", "256", "--eval-freq", "256", "--eval-episodes", "1"]
-    train.main([*args, "--out", str(out), "--no-progress"])
+    args = ["--no-residual", "--no-recipe", "--n-envs", "2", "--timesteps", "256", "--eval-freq", "256"]
+    train.main([*args, "--eval-episodes", "1", "--out", str(out), "--no-progress"])
     with pytest.raises(SystemExit) as exit_info:
         train.main(["--resume", str(out), "--recipe"])
     assert exit_info.value.code == 2
@@ -168,14 +168,14 @@ def test_a_bad_recipe_entry_is_named_with_its_file_and_entry(tmp_path, entry, me
     path.write_text(yaml.safe_dump({"default": {"n_envs": 4, **entry}}))
     with pytest.raises(ValueError, match=message) as error:
         load_recipe("ppo", "RiserVessel3D-v1", False, path)
-    assert str(error.value).startswith("ppo.yml: default")
+    assert str(error.value).startswith("ppo.yml#default")
 
 
 def test_the_default_entry_serves_an_id_without_its_own(tmp_path):
     path = tmp_path / "td3.yml"
     path.write_text(yaml.safe_dump({"default": {"n_envs": 3, "noise_type": "normal", "noise_std": 0.2}}))
     recipe = load_recipe("td3", "RiserVessel3DRandom-v1", False, path)
-    assert recipe.source == "td3.yml: default"
+    assert recipe.source == "td3.yml#default"
     assert recipe["n_envs"] == 3 and recipe["hyperparameters"] == {"action_noise_std": 0.2}
     path.write_text(yaml.safe_dump({"RiserVessel3D-v1": {"n_envs": 3}}))
     with pytest.raises(ValueError, match="no entry for RiserVessel3DRandom-v1"):

@@ -1,0 +1,324 @@
+"""A training run's settings, typed: :class:`RunConfig`, what a run's ``config.json`` holds.
+
+Each default is written once, here (a field's default); :meth:`RunConfig.from_settings` is the
+one mapping from a command's settings (``train.py``'s flags, a sweep trial's ``train:`` block)
+to a run: the settings given win, the rest come from the recipe of the algorithm for the task
+(:mod:`agents.recipes`; the only place tuned values live) or, with ``recipe: false``, from the
+defaults here and SB3's. :meth:`RunConfig.check` checks every setting, raising a ``ValueError``
+that names the parameter (as its ``train.py`` flag) and its range. :meth:`RunConfig.load` reads a
+run's ``config.json``, migrating the files older runs wrote (fields added since take the value
+those runs had).
+
+Importing this module imports neither SB3 nor torch.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["DEFAULT_EVAL_SEED", "RunConfig", "flag"]
+
+#: Evaluation seeds ``eval_seed + i`` start here: training seeds (< 10_000) never reach them.
+DEFAULT_EVAL_SEED = 10_000
+
+
+def flag(name: str) -> str:
+    """The ``train.py`` flag of a :class:`RunConfig` field."""
+    return "--" + name.replace("_", "-")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Every setting of a training run (``config.json``).
+
+    Args:
+        algo: the algorithm (:data:`agents.config.ALGORITHMS`).
+        env: the registered task id.
+        residual: learn a correction on top of the base law ``base`` (residual RL).
+        alpha: the residual's size, a fraction of the force limits, in [0, 1].
+        base: the baseline the residual corrects (:data:`baselines.residual.BASE_LAWS`).
+        smoothing: low-pass factor in [0, 1) of the residual correction.
+        history: observations stacked for the agent.
+        previous_action: the agent observes its previous action too.
+        normalize: running normalisation of the agent's observations.
+        normalize_reward: the reward scaled by a running estimate of the return's std (training only).
+        rate_penalty: the rate cost is charged this many times in the training reward.
+        action_repeat: control periods an agent step holds its action for (training).
+        action_ramp: ramp each action in from the previous one over its periods.
+        action_scale: the agent's unit action as a fraction, in (0, 1], of the force limits.
+        zero_init: the untrained agent's action is zero (its action head zeroed).
+        timesteps: the budget in env steps (exact).
+        seed: the training seed, in [0, 10000).
+        n_envs: envs in the training batch.
+        out: the run directory.
+        eval_freq, eval_episodes, eval_seed: the periodic evaluation's grid, size and first seed.
+        checkpoint_freq: env steps between checkpoints.
+        hyperparameters: the algorithm's arguments (:mod:`agents.config`); those not given are SB3's.
+        env_kwargs: the task's keyword arguments.
+        progress_bar: show a progress bar while training.
+        recipe: the recipe entry the run took its settings from (``<file>#<entry>``), or ``None``.
+        versions, command: the packages and the command of the run's start (recorded, not settings).
+    """
+
+    algo: str = "ppo"
+    env: str = "RiserVessel3D-v1"
+    residual: bool = True
+    alpha: float = 0.5
+    base: str = "adaptive"
+    smoothing: float = 0.0
+    history: int = 1
+    previous_action: bool = False
+    normalize: bool = False
+    normalize_reward: bool = False
+    rate_penalty: float = 1.0
+    action_repeat: int = 1
+    action_ramp: bool = False
+    action_scale: float = 1.0
+    zero_init: bool = False
+    timesteps: int = 30_000
+    seed: int = 0
+    n_envs: int = 8
+    out: str = ""
+    eval_freq: int = 5_000
+    eval_episodes: int = 4
+    eval_seed: int = DEFAULT_EVAL_SEED
+    checkpoint_freq: int = 10_000
+    hyperparameters: dict = field(default_factory=dict)
+    env_kwargs: dict = field(default_factory=dict)
+    progress_bar: bool = True
+    recipe: str | None = None
+    versions: dict | None = None
+    command: str | None = None
+
+    # ------------------------------------------------------------------ derived values
+    @property
+    def run_dir(self) -> Path:
+        return Path(self.out or default_out(self.algo, self.env, self.residual, self.seed))
+
+    @property
+    def gamma(self) -> float:
+        """The discount (SB3's default 0.99 where the hyperparameters do not set it): the reward
+        normaliser's too."""
+        return float(self.hyperparameters.get("gamma", 0.99))
+
+    @property
+    def agent_stack(self) -> dict:
+        """The agent-side settings of :func:`agents.factory.make_vec_env` that the run fixes: the
+        same stack in training, in the periodic evaluation and in ``evaluate.py``."""
+        return {
+            "residual": self.residual,
+            "alpha": self.alpha,
+            "history": self.history,
+            "normalize": self.normalize,
+            "smoothing": self.smoothing,
+            "base": self.base,
+            "previous_action": self.previous_action,
+            "action_scale": self.action_scale,
+        }
+
+    def replace(self, **changes) -> RunConfig:
+        return dataclasses.replace(self, **changes)
+
+    # ------------------------------------------------------------------ from a command's settings
+    @classmethod
+    def from_settings(cls, settings: Mapping, hp: Mapping | Sequence[str] = ()) -> RunConfig:
+        """The run of a command's ``settings`` (``{field: value}``, the fields given) and
+        hyperparameter overrides ``hp`` (``--hp``'s ``["key=value", ...]`` or a dict).
+
+        ``settings["recipe"]``: absent, the recipe's settings and hyperparameters for those not
+        given, with the quick budget (``timesteps``' default: a recipe's budget is hours on two
+        cores); ``True``, the recipe's budget too (the whole recipe); ``False``, no recipe (the
+        defaults of :class:`RunConfig`, SB3's hyperparameters). With a recipe the action head
+        starts at zero unless ``zero_init`` is given; without, a residual agent's does.
+        A ``ValueError`` naming the setting if one is unknown or a recipe cannot be read."""
+        from agents.config import parse_overrides
+
+        settings = dict(settings)
+        use_recipe = settings.pop("recipe", None)
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(settings) - names)
+        if unknown:
+            raise ValueError(f"unknown run settings {unknown} (the settings are {sorted(names)})")
+        defaults = cls()
+        algo = settings.get("algo", defaults.algo)
+        env = settings.get("env", defaults.env)
+        residual = settings.get("residual", defaults.residual)
+        from agents.config import ALGORITHMS
+
+        if algo not in ALGORITHMS:
+            raise ValueError(f"--algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
+        values = dict(settings)
+        hyperparameters: dict = {}
+        source = None
+        if use_recipe is not False:
+            from agents.recipes import load_recipe
+
+            try:
+                recipe = load_recipe(algo, env, residual)
+            except ValueError as error:
+                raise ValueError(f"--recipe: {error}") from None
+            source = recipe.source
+            for key, value in recipe.items():
+                if key in ("hyperparameters", "task_kwargs") or key in settings:
+                    continue
+                if key == "timesteps" and use_recipe is None:
+                    continue  # the quick budget unless the whole recipe is asked for
+                values[key] = value
+            hyperparameters.update(recipe["hyperparameters"])
+            if recipe.get("task_kwargs"):  # the entry's task kwargs, those given winning key by key
+                values["env_kwargs"] = {**recipe["task_kwargs"], **dict(settings.get("env_kwargs") or {})}
+            values.setdefault("zero_init", True)
+        values.setdefault("zero_init", residual)
+        if isinstance(hp, Mapping):
+            hp = [f"{key}={_hp_text(value)}" for key, value in hp.items()]
+        hyperparameters.update(parse_overrides(algo, list(hp)))
+        values["hyperparameters"] = hyperparameters
+        values["recipe"] = source
+        values.setdefault("out", default_out(algo, env, residual, values.get("seed", defaults.seed)))
+        return cls(**values)
+
+    @classmethod
+    def from_recipe(cls, algo: str, env: str, residual: bool = False, **settings) -> RunConfig:
+        """The whole recipe of ``algo`` for ``env`` (its budget too), ``settings`` winning."""
+        return cls.from_settings({"algo": algo, "env": env, "residual": residual, "recipe": True, **settings})
+
+    # ------------------------------------------------------------------ checks
+    def check(self) -> None:
+        """Every setting in its range, the task's kwargs built and stepped once: else a
+        ``ValueError`` of one line naming the parameter (its ``train.py`` flag) and its range."""
+        from agents.config import ALGORITHMS, check_hyperparameters
+        from agents.factory import check_env_id, check_task_kwargs
+        from baselines.residual import BASE_LAWS
+
+        if self.algo not in ALGORITHMS:
+            raise ValueError(f"--algo must be one of {sorted(ALGORITHMS)}, got {self.algo!r}")
+        check_env_id(self.env)
+        if not isinstance(self.env_kwargs, dict):
+            raise ValueError(f"--env-kwargs must be a JSON object, got {self.env_kwargs!r}")
+        try:
+            check_task_kwargs(self.env, self.env_kwargs)
+        except ValueError as error:
+            raise ValueError(f"--env-kwargs: {error}") from None
+        checks = [
+            (self.base in BASE_LAWS, f"--base must be one of {sorted(BASE_LAWS)}, got {self.base!r}"),
+            (_whole(self.timesteps) and self.timesteps >= 1, f"--timesteps must be >= 1, got {self.timesteps}"),
+            (_whole(self.n_envs) and self.n_envs >= 1, f"--n-envs must be >= 1, got {self.n_envs}"),
+            (
+                _whole(self.seed) and 0 <= self.seed < DEFAULT_EVAL_SEED,
+                f"--seed must be in [0, {DEFAULT_EVAL_SEED}), got {self.seed}",
+            ),
+            (_finite(self.alpha) and 0.0 <= self.alpha <= 1.0, f"--alpha must be in [0, 1], got {self.alpha}"),
+            (
+                _finite(self.smoothing) and 0.0 <= self.smoothing < 1.0,
+                f"--smoothing must be in [0, 1), got {self.smoothing}",
+            ),
+            (_whole(self.history) and self.history >= 1, f"--history must be >= 1, got {self.history}"),
+            (
+                _finite(self.rate_penalty) and self.rate_penalty >= 0.0,
+                f"--rate-penalty must be a finite number >= 0, got {self.rate_penalty}",
+            ),
+            (
+                _whole(self.action_repeat) and self.action_repeat >= 1,
+                f"--action-repeat must be >= 1, got {self.action_repeat}",
+            ),
+            (not self.action_ramp or self.action_repeat > 1, "--action-ramp needs --action-repeat > 1"),
+            (
+                _finite(self.action_scale) and 0.0 < self.action_scale <= 1.0,
+                f"--action-scale must be in (0, 1], got {self.action_scale}",
+            ),
+            (
+                self.action_scale == 1.0 or not self.residual,
+                "--action-scale needs --no-residual (a residual's size is --alpha)",
+            ),
+            (
+                self.action_repeat == 1 or not self.residual,
+                "--action-repeat needs --no-residual (a residual's base law acts every period)",
+            ),
+            (
+                _whole(self.eval_freq)
+                and self.eval_freq >= 1
+                and _whole(self.checkpoint_freq)
+                and self.checkpoint_freq >= 1,
+                "--eval-freq and --checkpoint-freq must be >= 1",
+            ),
+            (
+                _whole(self.eval_episodes) and self.eval_episodes >= 1,
+                f"--eval-episodes must be >= 1, got {self.eval_episodes}",
+            ),
+        ]
+        for ok, message in checks:
+            if not ok:
+                raise ValueError(message)
+        known = {f.name for f in dataclasses.fields(ALGORITHMS[self.algo])}
+        unknown = sorted(set(self.hyperparameters) - known)
+        if unknown:
+            raise ValueError(f"--hp {unknown[0]} is not a hyperparameter of {self.algo} (one of {sorted(known)})")
+        check_hyperparameters(self.algo, self.hyperparameters)
+
+    # ------------------------------------------------------------------ config.json
+    def to_dict(self) -> dict:
+        """The JSON document of ``config.json`` (``versions`` and ``command`` where recorded)."""
+        values = dataclasses.asdict(self)
+        for key in ("versions", "command"):
+            if values[key] is None:
+                del values[key]
+        return values
+
+    def save(self, run_dir: str | Path) -> None:
+        """Write ``config.json`` into ``run_dir`` atomically."""
+        from agents.checkpoints import atomic_write_text
+        from agents.rundir import CONFIG
+
+        atomic_write_text(Path(run_dir) / CONFIG, json.dumps(self.to_dict(), indent=1))
+
+    @classmethod
+    def from_dict(cls, config: Mapping, path: str | Path = "config.json") -> RunConfig:
+        """The run of a ``config.json`` document (checked by :func:`agents.rundir.check_run_config`),
+        older files migrated: a field they lack takes the value those runs had (the defaults of
+        its time: ``zero_init`` was the residual flag), a recipe named ``ppo.yml: <entry>`` is
+        ``agents/hyperparams/ppo.yml#<entry>``, and entries no run field holds are dropped."""
+        from agents.rundir import check_run_config
+
+        config = dict(check_run_config(dict(config) if isinstance(config, Mapping) else config, path))
+        config.setdefault("zero_init", config["residual"])
+        recipe = config.get("recipe")
+        if isinstance(recipe, str) and ": " in recipe and "#" not in recipe:
+            file, entry = recipe.split(": ", 1)
+            config["recipe"] = f"agents/hyperparams/{file}#{entry}"
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{key: value for key, value in config.items() if key in names})
+
+    @classmethod
+    def load(cls, run_dir: str | Path) -> RunConfig:
+        """The run in ``run_dir`` (its ``config.json``, :meth:`from_dict`); a ``ValueError``
+        naming the file and the field if it is not a run's config."""
+        from agents.rundir import CONFIG, read_run_config
+
+        return cls.from_dict(read_run_config(run_dir), Path(run_dir) / CONFIG)
+
+
+def default_out(algo: str, env: str, residual: bool, seed: int) -> str:
+    """A run's directory when none is given: ``runs/<algo>[-residual]-<env>-s<seed>``."""
+    return f"runs/{algo}{'-residual' if residual else ''}-{env}-s{seed}"
+
+
+def _hp_text(value) -> str:
+    """A hyperparameter's value as ``--hp`` writes it."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, (list, tuple)):
+        return ",".join(map(str, value))
+    return str(value)
+
+
+def _finite(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _whole(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)

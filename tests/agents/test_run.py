@@ -1,0 +1,99 @@
+"""The typed run model (agents/run.py): every committed config.json loads, the checks name the
+parameter and its range, a plain train.py run trains with the recipe, and the sweep checks its
+trials with RunConfig.check itself, no train.py process or parser involved."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from agents.recipes import load_recipe
+from agents.run import RunConfig
+
+ROOT = Path(__file__).resolve().parents[2]
+COMMITTED = sorted((ROOT / "results").rglob("config.json"))
+
+
+def test_every_committed_config_loads_and_round_trips(tmp_path):
+    assert len(COMMITTED) > 100
+    for path in COMMITTED:
+        config = RunConfig.load(path.parent)
+        raw = json.loads(path.read_text())
+        for key in ("algo", "env", "residual", "alpha", "timesteps", "seed", "hyperparameters", "env_kwargs"):
+            assert getattr(config, key) == raw[key], (path, key)
+        assert config.zero_init == raw.get("zero_init", raw["residual"]), path  # the default of its time
+        assert config.recipe is None or config.recipe.startswith("agents/hyperparams/"), path
+        config.save(tmp_path)
+        assert RunConfig.load(tmp_path) == config
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"timesteps": 0}, "--timesteps must be >= 1, got 0"),
+        ({"seed": 10_000}, r"--seed must be in \[0, 10000\), got 10000"),
+        ({"alpha": 1.5}, r"--alpha must be in \[0, 1\], got 1.5"),
+        ({"smoothing": 1.0}, r"--smoothing must be in \[0, 1\), got 1.0"),
+        ({"action_scale": 0.5}, "--action-scale needs --no-residual"),
+        ({"residual": False, "action_ramp": True}, "--action-ramp needs --action-repeat > 1"),
+        ({"hyperparameters": {"gamma": 1.5}}, r"--hp gamma must be in \(0, 1\] for ppo, got 1.5"),
+        ({"hyperparameters": {"buffer_size": 10}}, "--hp buffer_size is not a hyperparameter of ppo"),
+        ({"env": "CartPole-v1"}, "env must be one of"),
+        ({"base": "nope"}, "--base must be one of"),
+    ],
+)
+def test_check_names_the_parameter_and_its_range(changes, message):
+    config = RunConfig(out="unused").replace(**changes)
+    with pytest.raises(ValueError, match=message):
+        config.check()
+
+
+def test_from_settings_takes_the_recipe_for_what_is_not_given():
+    quick = RunConfig.from_settings({"algo": "sac", "env": "RiserVessel3DRandom-v1"})
+    recipe = load_recipe("sac", "RiserVessel3DRandom-v1", True)
+    assert quick.recipe == "agents/hyperparams/sac.yml#RiserVessel3DRandomResidual-v1"
+    assert (quick.alpha, quick.n_envs, quick.hyperparameters) == (0.1, 16, recipe["hyperparameters"])
+    assert quick.timesteps == RunConfig().timesteps and quick.zero_init
+    whole = RunConfig.from_recipe("sac", "RiserVessel3DRandom-v1", residual=True, n_envs=4)
+    assert (whole.timesteps, whole.n_envs) == (recipe["timesteps"], 4)
+    plain = RunConfig.from_settings({"algo": "td3", "recipe": False, "residual": False}, ["gamma=0.98"])
+    assert plain.recipe is None and plain.hyperparameters == {"gamma": 0.98} and not plain.zero_init
+    with pytest.raises(ValueError, match="--hp expects key=value"):
+        RunConfig.from_settings({"algo": "ppo"}, ["nope=1"])
+
+
+def test_a_plain_train_command_trains_with_the_recipe(tmp_path):
+    """``train.py --algo ppo --env RiserVessel3DRandom-v1`` (a tiny budget): the recipe's
+    hyperparameters and settings, said in the output and recorded in config.json."""
+    out = tmp_path / "run"
+    command = [sys.executable, str(ROOT / "train.py"), "--algo", "ppo", "--env", "RiserVessel3DRandom-v1"]
+    command += ["--timesteps", "64", "--eval-episodes", "1", "--out", str(out), "--no-progress"]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    entry = "agents/hyperparams/ppo.yml#RiserVessel3DRandomResidual-v1"  # residual by default
+    assert f"recipe {entry}" in done.stdout
+    config = json.loads((out / "config.json").read_text())
+    recipe = load_recipe("ppo", "RiserVessel3DRandom-v1", True)
+    assert config["recipe"] == entry
+    assert config["hyperparameters"] == recipe["hyperparameters"]
+    assert (config["n_envs"], config["alpha"], config["base"], config["zero_init"]) == (64, 0.5, "adaptive", True)
+    assert config["timesteps"] == 64
+
+
+def test_the_sweep_checks_its_trials_without_train_py(monkeypatch):
+    from agents.sweep import trials
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a trial was checked through a process or train.py's parser")
+
+    monkeypatch.setattr(subprocess, "run", refuse)
+    monkeypatch.setattr(subprocess, "Popen", refuse)
+    monkeypatch.setattr("agents.cli.train.build_parser", refuse)
+    config = trials._validate_train({"algo": "td3", "env": "RiserVessel3D-v1", "residual": True}, {"tau": 0.01}, "t")
+    assert config["alpha"] == 0.1 and config["hyperparameters"]["tau"] == 0.01
+    with pytest.raises(trials.SpecError, match=r"trial t: --alpha must be in \[0, 1\], got 2"):
+        trials._validate_train({"algo": "td3", "alpha": 2}, {}, "t")
