@@ -15,6 +15,7 @@ from agents.residual import ResidualVecEnv
 from agents.rundir import CONFIG
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
+from riser_gym.envs.sb3_transforms import ActionRepeatPolicy, ActionScaleVecEnv, PreviousActionVecEnv
 
 __all__ = [
     "ALGORITHM_CLASSES",
@@ -132,9 +133,10 @@ def make_vec_env(
     adaptive law by default; any name of :data:`POLICY_NAMES`). ``normalize_reward`` scales the
     reward by a running estimate of the std of the ``gamma``-discounted return (``VecNormalize``),
     for training only: every evaluation env is built without it and scores the raw reward.
-    ``action_repeat``: control periods per agent step (the SB3 adapter's), for training; an
-    evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead; ``action_ramp`` ramps
-    each action in from the previous one over its periods instead of holding it (the adapter's). ``monitor`` records
+    ``action_repeat``: control periods per agent step
+    (:class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`), for training; an evaluation runs
+    the 0.1 s task with :class:`ActionRepeatPolicy` instead; ``action_ramp`` ramps each action in
+    from the previous one over its periods instead of holding it. ``monitor`` records
     each episode's raw return (minus the score) and length under the training policy
     (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``).
     ``rate_penalty`` (training only, like ``normalize_reward``): the reward the agent learns from
@@ -199,108 +201,6 @@ class RatePenaltyVecEnv(VecEnvWrapper):
         obs, rewards, dones, infos = self.venv.step_wait()
         extra = np.array([info["rate_cost"] for info in infos], dtype=np.float64)
         return obs, (rewards - (self.factor - 1.0) * extra).astype(rewards.dtype), dones, infos
-
-
-class ActionScaleVecEnv(VecEnvWrapper):
-    """The agent's action, clipped to ``[-1, 1]``, times ``scale`` in (0, 1]: its unit action is
-    ``scale`` of the force limits. Off-policy agents from scratch push their early actions to
-    the bounds, where the riser crashes; the good policies stay within 0.2-0.3 of the limits.
-    Agent-side: the task and its score are unchanged (the batched form of
-    :class:`riser_gym.wrappers.ActionScale`)."""
-
-    def __init__(self, venv: VecEnv, scale: float) -> None:
-        from riser_gym.wrappers import check_action_scale
-
-        super().__init__(venv)
-        self.scale = check_action_scale(scale)
-
-    def reset(self) -> np.ndarray:
-        return self.venv.reset()
-
-    def step_async(self, actions: np.ndarray) -> None:
-        # NaN passes the clip, so the task still refuses it by name
-        self.venv.step_async(np.clip(np.asarray(actions, dtype=float), -1.0, 1.0) * self.scale)
-
-    def step_wait(self):
-        return self.venv.step_wait()
-
-
-class PreviousActionVecEnv(VecEnvWrapper):
-    """The agent's observation extended by its own previous action (zero at an episode's start).
-
-    The task's rate cost ``w_du |a_k - a_{k-1}|^2`` depends on the previous action, which the 12
-    sensor signals do not show: without it a critic ``Q(obs, a)`` cannot tell what an action
-    costs at once, and SAC's critics ranked the states backwards (negative correlation with the
-    realised returns, ``results/diagnostics/sac_critic.py``). Agent-side: the task and its score
-    are unchanged."""
-
-    def __init__(self, venv: VecEnv) -> None:
-        from riser_gym.wrappers import previous_action_space
-
-        space = previous_action_space(venv.observation_space, venv.action_space)
-        super().__init__(venv, observation_space=space)
-        self._previous = np.zeros((venv.num_envs, venv.action_space.shape[0]), dtype=np.float32)
-        self._actions = self._previous.copy()
-
-    def reset(self) -> np.ndarray:
-        self._previous[:] = 0.0
-        return np.concatenate([self.venv.reset(), self._previous], axis=1)
-
-    def step_async(self, actions: np.ndarray) -> None:
-        self._actions = np.clip(np.asarray(actions, dtype=np.float32), -1.0, 1.0)
-        self.venv.step_async(actions)
-
-    def step_wait(self):
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for e in np.flatnonzero(dones):
-            if "terminal_observation" in infos[e]:
-                infos[e]["terminal_observation"] = np.concatenate([infos[e]["terminal_observation"], self._actions[e]])
-        self._previous[:] = np.where(dones[:, None], 0.0, self._actions)
-        return np.concatenate([obs, self._previous], axis=1), rewards, dones, infos
-
-
-class ActionRepeatPolicy:
-    """A policy trained with ``action_repeat = k``, run on the plain 0.1 s task: it decides at
-    an episode's start and every ``k`` steps after, and holds its action in between (or, with
-    ``ramp``, ramps it in from its previous decision's, zero at an episode's start), exactly as
-    the training adapter did (SB3's ``predict`` protocol, per env of a batch). A recurrent
-    model's memory (RecurrentPPO's ``(h, c)``, each ``(layers, envs, size)``) advances at an
-    env's decisions only, as in training."""
-
-    def __init__(self, model, repeat: int, ramp: bool = False) -> None:
-        check_integer("action_repeat", repeat, 1)
-        self.model, self.repeat, self.ramp = model, repeat, bool(ramp)
-        self._actions: np.ndarray | None = None
-        self._start: np.ndarray | None = None
-        self._age = np.zeros(0, dtype=np.int64)
-
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        observation = np.asarray(observation)
-        n = observation.shape[0]
-        if self._actions is None or len(self._actions) != n:
-            self._actions, self._age = None, np.zeros(n, dtype=np.int64)
-        due = self._age % self.repeat == 0
-        starts = np.zeros(n, dtype=bool)
-        if episode_start is not None:
-            starts = np.asarray(episode_start, dtype=bool).reshape(-1)
-            due |= starts
-        if self._actions is None or due.any():
-            actions, decided = self.model.predict(observation, state, episode_start, deterministic)
-            if state is not None and decided is not None and not due.all():  # the others keep theirs
-                decided = tuple(np.where(due[None, :, None], new, old) for new, old in zip(decided, state, strict=True))
-            state = decided
-            actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
-            if self._actions is None:
-                self._actions, self._start = actions.copy(), np.zeros_like(actions)
-                starts = np.ones(n, dtype=bool)
-            self._start[due] = np.where(starts[due, None], 0.0, self._actions[due])
-            self._actions[due] = actions[due]
-            self._age[due] = 0
-        self._age += 1
-        if not self.ramp:
-            return self._actions.astype(np.float32), state
-        fraction = (self._age / self.repeat)[:, None]
-        return (self._start + (self._actions - self._start) * fraction).astype(np.float32), state
 
 
 def zero_init_action_head(model) -> None:

@@ -7,17 +7,9 @@ with SB3's semantics: an env that ends is reset in the same step, its last obser
 the end was the time limit alone. It matches ``DummyVecEnv`` of ``gym.make(id)`` step for
 step (same seeds, same kwargs). Wrap it in ``VecMonitor`` for episode statistics.
 
-``action_repeat=k`` is the agent's side of a longer decision period: one ``step`` holds the
-action for ``k`` control periods of the task (the env's own 0.1 s steps, rewards and sensors
-are unchanged), returns the observation after the last of them and the sum of their rewards;
-an env that ends within the ``k`` periods stops there (the rest of the batch steps on) and is
-reset as usual. The cost parts in ``info`` are the sums over the periods, the other entries
-those of the last period. An episode's total reward, the benchmark's score, is the same sum of
-0.1 s rewards as without repeat. With ``action_ramp=True`` the action is not held but ramped:
-period ``i`` of ``k`` applies ``start + (action - start) i / k``, ``start`` the previous agent
-step's action (zero at an episode's start), a first-order hold that reaches the agent's action
-at the end of its interval; the rate cost of a change is then spread over ``k`` periods
-(``k`` times less than a held step's).
+Agent-side transforms (an agent that decides every ``k`` periods, a bounded or an observed
+action) are wrappers of this adapter (:mod:`riser_gym.envs.sb3_transforms`), not its own:
+``make_sb3_vec_env(..., action_repeat=k, action_ramp=...)`` returns the adapter wrapped.
 
 Importing this module imports stable-baselines3 (and torch); ``import riser_gym`` does not.
 """
@@ -32,7 +24,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
 from riser_gym.checks import check_boolean, check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
-from riser_gym.envs.task import COST_KEYS, INFO_KEYS, RiserTask, TaskConfig
+from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 from riser_gym.envs.vector import seeded_generators
 
 __all__ = ["RiserVesselSB3VecEnv", "make_sb3_vec_env"]
@@ -45,9 +37,6 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: batch size.
         max_episode_steps: time limit in steps (the registered 1000 by default).
         render_mode: ``None`` or ``"rgb_array"``.
-        action_repeat: control periods per agent step (module docstring), >= 1.
-        action_ramp: ramp each action in from the previous one over its periods instead of
-            holding it (module docstring; needs ``action_repeat`` > 1).
         **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
     """
 
@@ -56,17 +45,9 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: int = 1,
         max_episode_steps: int | None = 1000,
         render_mode: str | None = None,
-        action_repeat: int = 1,
-        action_ramp: bool = False,
         **task_kwargs: Any,
     ) -> None:
         check_integer("num_envs", num_envs, 1)
-        check_integer("action_repeat", action_repeat, 1)
-        if check_boolean("action_ramp", action_ramp) and action_repeat == 1:
-            raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
-        self.action_repeat = int(action_repeat)
-        self.action_ramp = bool(action_ramp)
-        self._ramp_start = np.zeros((int(num_envs), 3))
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
@@ -87,7 +68,6 @@ class RiserVesselSB3VecEnv(VecEnv):
         if any(o != self._options[0] for o in self._options):
             raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
         obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
-        self._ramp_start[:] = 0.0
         self.reset_infos = _info_list(info, range(self.num_envs))
         self._reset_seeds()
         self._reset_options()
@@ -96,43 +76,12 @@ class RiserVesselSB3VecEnv(VecEnv):
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
-    def _period_action(self, target: np.ndarray, period: int) -> np.ndarray:
-        """The action of ``period`` (1 to ``action_repeat``) of this agent step: held, or ramped
-        towards ``target`` (the agent's action, clipped)."""
-        if not self.action_ramp:
-            return self._actions
-        return self._ramp_start + (target - self._ramp_start) * (period / self.action_repeat)
-
-    def _repeated_step(self):
-        """``action_repeat`` task steps under the held (or ramped) action; each env stops where it ends."""
-        target = self.task.check_action(self._actions).clip(-1.0, 1.0) if self.action_ramp else None
-        obs, reward, terminated, truncated, info = self.task.step(self._period_action(target, 1), self._generators)
-        if self.action_repeat == 1:
-            return obs, reward, terminated, truncated, info
-        reward = reward.copy()
-        info = {key: np.array(value, copy=True) for key, value in info.items()}
-        done = terminated | truncated
-        for period in range(2, self.action_repeat + 1):
-            if done.all():
-                break
-            live = ~done
-            skip = done if done.any() else None
-            step = self.task.step(self._period_action(target, period), self._generators, skip=skip)
-            obs[live] = step[0][live]
-            reward[live] += step[1][live]
-            terminated[live], truncated[live] = step[2][live], step[3][live]
-            for key, value in step[4].items():
-                if key in COST_KEYS:
-                    info[key][live] += value[live]
-                else:
-                    info[key][live] = value[live]
-            done |= live & (terminated | truncated)
-        if self.action_ramp:
-            self._ramp_start = target
-        return obs, reward, terminated, truncated, info
-
     def step_wait(self):
-        obs, reward, terminated, truncated, info = self._repeated_step()
+        return self.finish_step(*self.task.step(self._actions, self._generators))
+
+    def finish_step(self, obs, reward, terminated, truncated, info):
+        """SB3's step result of the task's batched one: the envs that ended are reset, their
+        last observation and the time-limit flag in their infos."""
         dones = terminated | truncated
         infos = _info_list(info, range(self.num_envs))
         time_limit = truncated & ~terminated
@@ -141,7 +90,6 @@ class RiserVesselSB3VecEnv(VecEnv):
         if dones.any():
             ids = np.flatnonzero(dones)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
-            self._ramp_start[ids] = 0.0
             for row, e in enumerate(ids):
                 infos[e]["terminal_observation"] = obs[e].copy()
                 self.reset_infos[e] = _info_list(reset_info, [row])[0]
@@ -187,9 +135,6 @@ class RiserVesselSB3VecEnv(VecEnv):
 
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
-        if "action_ramp" not in state:  # pickled before the ramp existed (a held action)
-            self.action_ramp = False
-            self._ramp_start = np.zeros((self.num_envs, 3))
 
 
 #: Info entries that are ``(3,)`` arrays per env.
@@ -206,9 +151,25 @@ def _info_list(info: dict, rows) -> list[dict]:
     return [dict(zip(names, values, strict=True)) for values in zip(*columns, strict=True)]
 
 
-def make_sb3_vec_env(env_id: str = "RiserVessel3D-v1", num_envs: int = 1, **kwargs: Any) -> RiserVesselSB3VecEnv:
-    """The SB3 adapter for a registered id, with its registered kwargs and time limit."""
+def make_sb3_vec_env(
+    env_id: str = "RiserVessel3D-v1",
+    num_envs: int = 1,
+    action_repeat: int = 1,
+    action_ramp: bool = False,
+    **kwargs: Any,
+) -> VecEnv:
+    """The SB3 adapter for a registered id, with its registered kwargs and time limit; with
+    ``action_repeat`` > 1 (and ``action_ramp``) wrapped in
+    :class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`."""
     spec = gym.spec(env_id.split(":")[-1])
     options = {**spec.kwargs, **kwargs}
     options.setdefault("max_episode_steps", spec.max_episode_steps)
-    return RiserVesselSB3VecEnv(num_envs=num_envs, **options)
+    check_integer("action_repeat", action_repeat, 1)
+    if check_boolean("action_ramp", action_ramp) and action_repeat == 1:
+        raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
+    venv = RiserVesselSB3VecEnv(num_envs=num_envs, **options)
+    if action_repeat == 1:
+        return venv
+    from riser_gym.envs.sb3_transforms import ActionRepeatVecEnv
+
+    return ActionRepeatVecEnv(venv, action_repeat, action_ramp)

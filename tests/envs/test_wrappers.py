@@ -1,5 +1,5 @@
-"""riser_gym.wrappers.ActionRepeat: the single-env form of the SB3 adapter's action_repeat (held or
-ramped), and the evaluation's ActionRepeatPolicy."""
+"""The agent-side transforms (riser_gym.wrappers' cores): the Gymnasium wrapper, the SB3 VecEnv
+wrapper and the policy form of each against each other."""
 
 from __future__ import annotations
 
@@ -159,27 +159,6 @@ def test_previous_action_equals_the_sb3_stacks_step_for_step():
     assert wrapped.observation_space.contains(obs_w)
 
 
-def test_an_adapter_pickled_before_the_ramp_existed_loads_holding():
-    """Checkpoints of earlier versions hold SB3 adapters without the ramp's state: they load
-    holding their actions and step as a current pickle does."""
-    import pickle
-
-    from riser_gym.envs.sb3 import make_sb3_vec_env
-
-    adapter = make_sb3_vec_env(ENV, num_envs=2, action_repeat=3, max_episode_steps=20)
-    adapter.seed(1)
-    adapter.reset()
-    current = pickle.loads(pickle.dumps(adapter))
-    del adapter.action_ramp, adapter._ramp_start  # what an earlier version's adapter lacked
-    old = pickle.loads(pickle.dumps(adapter))
-    assert old.action_ramp is False
-    action = np.full((2, 3), 0.1, np.float32)
-    for _ in range(8):  # across an episode end and its reset
-        a, b = old.step(action), current.step(action)
-        np.testing.assert_array_equal(a[0], b[0])
-        np.testing.assert_array_equal(a[1], b[1])
-
-
 def test_an_action_scale_is_the_task_with_its_limits_and_weights_scaled():
     """The exact identity behind the scale: an agent whose unit action is s of the limits, on the
     task, is the unscaled agent on the task with force limits s F and effort and rate weights
@@ -282,3 +261,109 @@ def test_action_repeat_policy_advances_a_recurrent_memory_at_decisions_only():
         starts = np.array([period in (0, 6), period == 0])
         action, state = policy.predict(obs, state, starts)
         np.testing.assert_allclose(action[:, 0], [expected[0][period] / 100, expected[1][period] / 100], rtol=1e-6)
+
+
+class _RecordingModel:
+    """A fixed deterministic 'agent' (tanh of a seeded linear map of all it observes) that keeps
+    the observations it was shown and the actions it took."""
+
+    def __init__(self, size: int) -> None:
+        self.weights = np.random.default_rng(size).normal(0.0, 0.5, (size, 3))
+        self.seen: list[np.ndarray] = []
+        self.taken: list[np.ndarray] = []
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        obs = np.asarray(obs).reshape(-1, self.weights.shape[0])
+        action = (1.5 * np.tanh(obs @ self.weights)).astype(np.float32)  # beyond [-1, 1] at times: clipped
+        self.seen.append(obs.copy())
+        self.taken.append(action.copy())
+        return action, state
+
+
+def _close(actual, desired, err_msg=""):
+    np.testing.assert_allclose(actual, desired, rtol=1e-5, atol=1e-7, err_msg=err_msg)
+
+
+#: (name, Gymnasium wrapper, VecEnv wrapper of the adapter, policy form, periods per agent step, obs size)
+def _forms(name):
+    from riser_gym.envs import sb3_transforms as t
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+    from riser_gym.wrappers import ActionScale, PreviousAction
+
+    k, s = 4, 0.3
+    if name.startswith("repeat"):
+        ramp = name == "repeat-ramp"
+        return (
+            lambda env: ActionRepeat(env, k, ramp),
+            lambda **kw: make_sb3_vec_env(ENV, 1, action_repeat=k, action_ramp=ramp, **kw),
+            lambda model: t.ActionRepeatPolicy(model, k, ramp),
+            k,
+            12,
+        )
+    if name == "scale":
+        return (
+            lambda env: ActionScale(env, s),
+            lambda **kw: t.ActionScaleVecEnv(make_sb3_vec_env(ENV, 1, **kw), s),
+            lambda model: t.ActionScalePolicy(model, s),
+            1,
+            12,
+        )
+    return (
+        PreviousAction,
+        lambda **kw: t.PreviousActionVecEnv(make_sb3_vec_env(ENV, 1, **kw)),
+        t.PreviousActionPolicy,
+        1,
+        15,
+    )
+
+
+@pytest.mark.parametrize("name", ["repeat-hold", "repeat-ramp", "scale", "previous"])
+def test_each_transform_acts_alike_in_its_three_forms(name):
+    """One seeded episode (its last agent step cut short by the time limit under repeat): the
+    Gymnasium wrapper, the VecEnv wrapper and the policy form on the plain task show the agent
+    the same observations, so it takes the same actions, and the task pays the same rewards."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    gym_form, vec_form, policy_form, periods, size = _forms(name)
+    kwargs, seed = {"max_episode_steps": 30}, 4
+    runs = {}
+
+    env, model = gym_form(gym.make(ENV, **kwargs)), _RecordingModel(size)
+    obs, _ = env.reset(seed=seed)
+    rewards, done = [], False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(model.predict(obs)[0][0])
+        rewards.append(reward)
+        done = terminated or truncated
+    runs["gymnasium"] = (model, rewards)
+
+    venv, model = vec_form(**kwargs), _RecordingModel(size)
+    venv.seed(seed)
+    obs, rewards, dones = venv.reset(), [], np.zeros(1, bool)
+    while not dones[0]:
+        obs, reward, dones, _ = venv.step(model.predict(obs)[0])
+        rewards.append(float(reward[0]))
+    runs["vecenv"] = (model, rewards)
+
+    plain, model = make_sb3_vec_env(ENV, 1, **kwargs), _RecordingModel(size)
+    policy = policy_form(model)
+    plain.seed(seed)
+    obs, rewards, dones, start, step = plain.reset(), [], np.zeros(1, bool), np.ones(1, bool), 0
+    while not dones[0]:
+        action, _ = policy.predict(obs, episode_start=start)
+        obs, reward, dones, _ = plain.step(action)
+        if step % periods == 0:
+            rewards.append(0.0)
+        rewards[-1] += float(reward[0])
+        start, step = dones, step + 1
+    runs["policy"] = (model, rewards)
+
+    reference, reference_rewards = runs.pop("gymnasium")
+    assert len(reference.seen) == -(-30 // periods)
+    for form, (model, rewards) in runs.items():
+        assert len(model.seen) == len(reference.seen), form
+        # a policy's actions are float32 (SB3's predict): a ramped period's force is rounded to it
+        same = np.testing.assert_array_equal if (form, name) != ("policy", "repeat-ramp") else _close
+        same(np.concatenate(model.seen), np.concatenate(reference.seen), err_msg=form)
+        same(np.concatenate(model.taken), np.concatenate(reference.taken), err_msg=form)
+        np.testing.assert_allclose(rewards, reference_rewards, rtol=1e-6, err_msg=form)  # the VecEnvs' are float32
