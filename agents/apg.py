@@ -2,10 +2,11 @@
 gradients, truncated backpropagation through time) on the torch backend.
 
 The policy is an MLP on the env's 12-signal observation with a tanh output (the action in
-``[-1, 1]^3``). :class:`TorchTask` recomputes, in torch and from the simulator's state, what the
-env computes each control period: the observation (top displacement and slope, their backward
-differences over the period, scaled) and the cost parts (``w_x`` times the trapezoidal mean-square
-displacement, ``w_u |a|^2``, ``w_du |a - a_prev|^2``); a test checks both against the env. Sensor
+``[-1, 1]^3``). :class:`TorchTask` computes, in torch and from the simulator's state, what the
+env computes each control period, with the task's own arithmetic (:mod:`riser_gym.envs.costs`):
+the observation (top displacement and slope, their backward differences over the period,
+scaled) and the cost parts (``w_x`` times the trapezoidal mean-square displacement,
+``w_u |a|^2``, ``w_du |a - a_prev|^2``); a test checks both against the env. Sensor
 noise is added as the env adds it (Gaussian, per task). The crash rules (limit cost, the rest of
 the horizon charged) are not modelled: training starts from the task's own initial states and
 episodes that cross the displacement limit are scored by the env at evaluation.
@@ -31,6 +32,8 @@ import torch
 
 import riser_gym  # noqa: F401  (registers the ids)
 from riser_gym import torch_backend
+from riser_gym.envs import costs
+from riser_gym.envs.costs import TaskArithmetic
 from riser_gym.envs.task import OBSERVATION_BOUND
 
 __all__ = ["APGPolicy", "TorchTask", "make_mlp", "train"]
@@ -49,7 +52,8 @@ def make_mlp(hidden: tuple[int, ...] = (64, 64)) -> torch.nn.Sequential:
 
 
 class TorchTask:
-    """The env's sensors and cost, in torch, for the batch of a vector env's simulator."""
+    """The env's sensors and cost, in torch, for the batch of a vector env's simulator: the
+    arithmetic of :mod:`riser_gym.envs.costs` on tensors."""
 
     def __init__(self, vec) -> None:
         task = vec.unwrapped.task
@@ -57,26 +61,25 @@ class TorchTask:
         if config.observation_window != 1:
             window = config.observation_window
             raise ValueError(f"the torch task observes the last period: observation_window must be 1, got {window}")
+        arithmetic = TaskArithmetic.of(config)
         self.sim = task.sim
-        self.inverse_scales = torch.as_tensor(task._inverse_scales)
-        self.node_weights = torch.as_tensor(task._node_weights)
-        self.weights = [float(w) for w in task._cost_weights]
+        self.inverse_scales = torch.as_tensor(arithmetic.inverse_scales)
+        self.node_weights = torch.as_tensor(arithmetic.node_weights)
+        self.weights = [float(w) for w in arithmetic.cost_weights]
         self.force_limits = torch.as_tensor(task.force_limits)
-        self.noise_std = torch.as_tensor(task._noise_std)
-        self.control_dt = config.control_dt
+        self.noise_std = torch.as_tensor(arithmetic.noise_std)
+        self.control_dt = arithmetic.control_dt
         self.substeps = self.sim.steps_for(config.control_dt)
 
     def sample(self, x: torch.Tensor, generator: torch.Generator | None) -> torch.Tensor:
         """Top displacement and slope ``(n, 6)``, with the sensors' noise."""
-        h = self.sim.h
-        slope = (3.0 * x[:, :, -1] - 4.0 * x[:, :, -2] + x[:, :, -3]) / (2.0 * h)
-        sample = torch.cat([x[:, :, -1], slope], dim=1)
+        sample = torch.cat([x[:, :, -1], costs.top_slope(x, self.sim.h)], dim=1)
         if generator is not None and bool((self.noise_std > 0).any()):
             sample = sample + torch.randn(sample.shape, generator=generator, dtype=sample.dtype) * self.noise_std
         return sample
 
     def observe(self, sample: torch.Tensor, previous: torch.Tensor) -> torch.Tensor:
-        rates = (sample - previous) / self.control_dt
+        rates = costs.sample_rates(sample, previous, self.control_dt)
         scaled = torch.cat([sample, rates], dim=1) * self.inverse_scales
         return scaled.clamp(-OBSERVATION_BOUND, OBSERVATION_BOUND)
 
@@ -85,15 +88,14 @@ class TorchTask:
     ) -> torch.Tensor:
         """The task's cost of one control period; ``rate_penalty`` multiplies its rate weight
         ``w_du`` (1: the task's own cost)."""
-        mean_square = ((x**2).sum(dim=1) * self.node_weights).sum(dim=1)
-        cost = self.weights[0] * mean_square + self.weights[1] * (action**2).sum(dim=1)
+        cost = self.weights[0] * costs.mean_square(x, self.node_weights) + costs.effort_cost(action, self.weights[1])
         if previous_action is not None:
             cost = cost + rate_penalty * self.rate_cost(action, previous_action)
         return cost
 
     def rate_cost(self, action: torch.Tensor, previous_action: torch.Tensor) -> torch.Tensor:
         """``w_du |a - a_prev|^2`` per env."""
-        return self.weights[2] * ((action - previous_action) ** 2).sum(dim=1)
+        return costs.rate_cost(action, previous_action, self.weights[2])
 
 
 def _episodes(env_id: str, n: int, seed: int, env_kwargs: dict):

@@ -2,7 +2,8 @@
 
 The controller sees the top end only (Remark 1): ``p, q, r`` and ``p', q', r'`` at ``s = l``
 sampled every ``control_dt``; velocities and slope rates are backward differences of those
-samples over ``control_dt`` (zero at the first sample: the runs start at rest), or the
+samples over ``control_dt`` (:func:`riser_gym.envs.costs.sample_rates`, the env's sensor
+arithmetic; zero at the first sample: the runs start at rest), or the
 simulator's exact values when ``exact_rates`` is set. The force is held for ``control_dt``.
 """
 
@@ -13,6 +14,7 @@ import time
 import numpy as np
 
 from baselines.base import BoundaryPolicy
+from riser_gym.envs.costs import sample_rates
 from riser_gym.simulator import RiserSimulator
 
 __all__ = ["run_closed_loop"]
@@ -72,7 +74,7 @@ def run_closed_loop(
         if exact_rates:
             vel, slope_rate = sim.top_velocity, sim.top_slope_rate
         else:
-            vel, slope_rate = (disp - prev_disp) / control_dt, (slope - prev_slope) / control_dt
+            vel, slope_rate = sample_rates(disp, prev_disp, control_dt), sample_rates(slope, prev_slope, control_dt)
         prev_disp, prev_slope = disp, slope
         if record_every is not None and k % record_every == 0:
             fields.append(sim.displacement.copy())
