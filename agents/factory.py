@@ -15,12 +15,9 @@ from agents.residual import ResidualVecEnv
 from agents.rundir import CONFIG
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
-from riser_gym.envs.sb3_transforms import ActionRepeatPolicy, ActionScaleVecEnv, PreviousActionVecEnv
 
 __all__ = [
     "ALGORITHM_CLASSES",
-    "ActionRepeatPolicy",
-    "ActionScaleVecEnv",
     "algorithm_class",
     "evaluation_policy",
     "evaluation_stack",
@@ -35,6 +32,19 @@ __all__ = [
     "read_run_config",
     "zero_init_action_head",
 ]
+
+#: The agent-side transforms' SB3 shells (:mod:`riser_gym.envs.sb3_transforms`), imported on first
+#: use: importing this module does not import the simulator (and numba).
+_TRANSFORMS = ("ActionRepeatPolicy", "ActionScaleVecEnv", "PreviousActionVecEnv")
+
+
+def __getattr__(name: str):
+    if name in _TRANSFORMS:
+        from riser_gym.envs import sb3_transforms
+
+        return getattr(sb3_transforms, name)
+    raise AttributeError(f"module 'agents.factory' has no attribute {name!r}")
+
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
 #: Algorithms of sb3-contrib, imported when first used: ``{name: (module, class)}``.
@@ -145,6 +155,7 @@ def make_vec_env(
     fraction of the force limits (:class:`ActionScaleVecEnv`, below the previous action the agent
     observes; in training and evaluation alike)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
+    from riser_gym.envs.sb3_transforms import ActionScaleVecEnv, PreviousActionVecEnv
     from riser_gym.wrappers import check_action_scale
 
     check_env_id(env_id)
@@ -312,6 +323,8 @@ def evaluation_policy(model, config):
     the 0.1 s task: the model itself, or under action repeat :class:`ActionRepeatPolicy`, which
     decides, holds and ramps as training did."""
     if config.action_repeat > 1:
+        from riser_gym.envs.sb3_transforms import ActionRepeatPolicy
+
         return ActionRepeatPolicy(model, config.action_repeat, config.action_ramp)
     return model
 

@@ -252,7 +252,7 @@ def test_an_atomic_write_cut_short_leaves_the_old_file(tmp_path):
         (["--hp", "use_sde=maybe"], "--hp use_sde expects a bool, got 'maybe'"),
         (["--algo", "sac", "--hp", "buffer_size=-1"], "--hp buffer_size must be an integer >= 1 for sac"),
         (["--algo", "sac", "--hp", "ent_coef=often"], "--hp ent_coef must be 'auto'"),
-        (["--no-residual", "--action-ramp"], "--action-ramp needs --action-repeat > 1"),
+        (["--no-residual", "--no-recipe", "--action-ramp"], "--action-ramp needs --action-repeat > 1"),
         (["--rate-penalty", "nan"], "--rate-penalty must be a finite number >= 0, got nan"),
         (["--no-residual", "--action-scale", "0"], "--action-scale must be in (0, 1], got 0.0"),
         (["--no-residual", "--action-scale", "nan"], "--action-scale must be in (0, 1], got nan"),

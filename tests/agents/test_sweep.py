@@ -120,7 +120,7 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
 @pytest.mark.parametrize(
     "change, message",
     [
-        ({"grid": {"algo": ["dqn"]}}, "invalid choice"),
+        ({"grid": {"algo": ["dqn"]}}, "--algo must be one of"),
         ({"grid": {"algo": ["ppo"], "hp.learning_rat": [1e-3]}}, "--hp expects key=value"),
         ({"grid": {"algo": ["ppo"], "seed": [0]}}, "both in grid and train"),
         ({"grid": {"algo": ["ppo"], "sed": [0]}}, "unknown key 'sed'"),
