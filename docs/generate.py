@@ -112,24 +112,27 @@ def train_flags() -> str:
 
 
 def hyperparameters() -> str:
-    from agents.config import ALGORITHMS, RESIDUAL_ALPHA, TASK_OVERRIDES
+    """The recipes' settings (agents/hyperparams/*.yml, the only tuned values): one table per
+    algorithm, a column per recipe entry."""
+    from agents.config import ALGORITHMS
+    from agents.recipes import load_recipe
+    from riser_gym import ENV_IDS
 
-    names = sorted({f.name for cls in ALGORITHMS.values() for f in dataclasses.fields(cls)})
-    algos = list(ALGORITHMS)
-    lines = ["| field | " + " | ".join(a.upper() for a in algos) + " |", "|---|" + "---|" * len(algos)]
-    for name in names:
-        cells = []
-        for algo in algos:
-            fields = {f.name: f for f in dataclasses.fields(ALGORITHMS[algo])}
-            cells.append(_value(_default(fields[name])) if name in fields else "-")
-        lines.append(f"| `{name}` | " + " | ".join(cells) + " |")
-    lines.append("| residual `--alpha` | " + " | ".join(f"`{RESIDUAL_ALPHA[a]!r}`" for a in algos) + " |")
-    lines.append("")
-    for env_id, per_algo in TASK_OVERRIDES.items():
-        for algo, values in per_algo.items():
-            changes = ", ".join(f"`{k}={v!r}`" for k, v in values.items())
-            lines.append(f"Per-task change (`TASK_OVERRIDES`): on `{env_id}`, {algo.upper()} uses {changes}.")
-    return "\n".join(lines).rstrip()
+    tables = []
+    for algo in ALGORITHMS:
+        entries = [(env_id, residual) for residual in (False, True) for env_id in sorted(ENV_IDS)]
+        recipes = [load_recipe(algo, env_id, residual) for env_id, residual in entries]
+        names = [recipe.source.split("#", 1)[1] for recipe in recipes]
+        lines = [f"**{algo}** (`{recipes[0].source.split('#', 1)[0]}`)", ""]
+        lines += ["| setting | " + " | ".join(f"`{n}`" for n in names) + " |", "|---|" + "---|" * len(names)]
+        settings = sorted({k for r in recipes for k in r if k not in ("hyperparameters", "task_kwargs")})
+        for key in settings:
+            lines.append(f"| `{key}` | " + " | ".join(_value(r[key]) if key in r else "-" for r in recipes) + " |")
+        for key in sorted({k for r in recipes for k in r["hyperparameters"]}):
+            cells = [_value(r["hyperparameters"][key]) if key in r["hyperparameters"] else "-" for r in recipes]
+            lines.append(f"| `{key}` | " + " | ".join(cells) + " |")
+        tables.append("\n".join(lines))
+    return "\n\n".join(tables)
 
 
 BLOCKS = {
