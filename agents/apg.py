@@ -124,8 +124,8 @@ def pd_action(law, observation: torch.Tensor) -> torch.Tensor:
 
 
 #: Base laws with a differentiable torch form: the gradient then runs through the law's own
-#: response to the state (a strong feedback law, held constant, cancels what the residual does:
-#: measured, results/README.md). The others enter the gradient as constants.
+#: response to the state (a strong feedback law held constant would cancel what the residual
+#: does). The others enter the gradient as constants.
 TORCH_LAWS = {"pd": pd_action}
 
 

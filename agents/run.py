@@ -152,6 +152,10 @@ class RunConfig:
 
         if algo not in ALGORITHMS:
             raise ValueError(f"--algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
+        from riser_gym import ENV_IDS
+
+        if env not in ENV_IDS:  # the residual ids wrap these; a run's residual flag does it
+            raise ValueError(f"env must be one of {sorted(ENV_IDS)}, got {env!r}")
         values = dict(settings)
         hyperparameters: dict = {}
         source = None

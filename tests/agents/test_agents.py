@@ -220,8 +220,10 @@ def test_training_saves_and_reloads(tmp_path, algo):
     assert [e["timesteps"] for e in evaluations][0] >= 128
     model = algorithm_class(algo).load(out / "final_model.zip", device="cpu")
     assert model.num_timesteps >= 256
-    venv = make_vec_env(ENV, 2, SHORT, residual=True)
-    actions, _ = model.predict(venv.reset(), deterministic=True)
+    from agents.factory import load_policy
+
+    policy, venv = load_policy(str(out / "final_model.zip"), ENV, 2, SHORT)  # the run's own stack (its recipe's)
+    actions, _ = policy.predict(venv.reset(), deterministic=True)
     assert actions.shape == (2, 3) and np.all(np.abs(actions) <= 1)
 
 
