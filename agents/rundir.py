@@ -1,6 +1,7 @@
 """A ``train.py`` run directory: the names of its files (written once, here), the marker that
 says a run of this project wrote it, its ``config.json``'s schema, and the two clean-ups that
-may delete anything (``--force`` and stale temporary files).
+may delete anything (``--force`` and stale temporary files); :class:`RunDir`, a run directory as
+an object (its files, whether it holds a finished run, the ``--force`` clean-up, its best policy).
 
 A run writes :data:`MARKER` before any other file. ``--force`` deletes only the run's own files
 (:data:`RUN_FILES`, :data:`RUN_DIRS`, the lock, temporary files of dead processes, and what a
@@ -88,7 +89,7 @@ _STRING = "a string"
 _OBJECT = "an object"
 
 #: ``field: what it must be`` of every config.json; the optional fields were added over time
-#: (older runs lack them, and their defaults are those of :func:`agents.factory.agent_stack`).
+#: (older runs lack them: :meth:`agents.run.RunConfig.from_dict` gives them the values those runs had).
 REQUIRED_FIELDS = {
     "algo": _STRING,
     "env": _STRING,
