@@ -97,3 +97,32 @@ def test_the_sweep_checks_its_trials_without_train_py(monkeypatch):
     assert config["alpha"] == 0.1 and config["hyperparameters"]["tau"] == 0.01
     with pytest.raises(trials.SpecError, match=r"trial t: --alpha must be in \[0, 1\], got 2"):
         trials._validate_train({"algo": "td3", "alpha": 2}, {}, "t")
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])  # PPO: ramped repeat; SAC: held repeat, scale, previous action
+def test_a_checkpointed_training_stack_with_each_transform_continues_exactly(algo):
+    """The state of every layer of a run's training stack (agents.checkpoints.env_state), loaded
+    into a fresh stack, steps on exactly as the original: a resumed run repeats the uninterrupted one."""
+    import pickle
+
+    import numpy as np
+
+    from agents.checkpoints import env_state, set_env_state
+    from agents.engine import make_training_env
+
+    config = RunConfig.from_recipe(algo, "RiserVessel3D-v1", n_envs=3, env_kwargs={"max_episode_steps": 25})
+    original = make_training_env(config)
+    original.seed(1)
+    original.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        original.step(rng.uniform(-1, 1, (3, 3)).astype(np.float32))
+    state = pickle.loads(pickle.dumps(env_state(original)))
+    restored = make_training_env(config)
+    restored.seed(5)
+    restored.reset()
+    set_env_state(restored, state)
+    for _ in range(6):  # across the episodes' ends
+        action = rng.uniform(-1, 1, (3, 3)).astype(np.float32)
+        for a, b in zip(original.step(action)[:3], restored.step(action)[:3], strict=True):
+            np.testing.assert_array_equal(a, b)
