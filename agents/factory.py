@@ -12,15 +12,15 @@ from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStac
 
 from agents.config import ALGORITHMS, POLICIES
 from agents.residual import ResidualVecEnv
-from agents.rundir import BEST_MODEL, BEST_NORMALIZER, CONFIG, FINAL_MODEL, FINAL_NORMALIZER
+from agents.rundir import CONFIG
 from baselines.residual import BASE_LAWS, base_law_class
 from riser_gym.checks import check_integer
 
 __all__ = [
     "ALGORITHM_CLASSES",
-    "ActionRepeatPolicy",
-    "ActionScaleVecEnv",
     "algorithm_class",
+    "evaluation_policy",
+    "evaluation_stack",
     "POLICY_NAMES",
     "RatePenaltyVecEnv",
     "check_env_id",
@@ -33,6 +33,19 @@ __all__ = [
     "single_threaded_learner",
     "zero_init_action_head",
 ]
+
+#: The agent-side transforms' SB3 shells (:mod:`riser_gym.envs.sb3_transforms`), imported on first
+#: use: importing this module does not import the simulator (and numba).
+_TRANSFORMS = ("ActionRepeatPolicy", "ActionScaleVecEnv", "PreviousActionVecEnv")
+
+
+def __getattr__(name: str):
+    if name in _TRANSFORMS:
+        from riser_gym.envs import sb3_transforms
+
+        return getattr(sb3_transforms, name)
+    raise AttributeError(f"module 'agents.factory' has no attribute {name!r}")
+
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
 #: Algorithms of sb3-contrib, imported when first used: ``{name: (module, class)}``.
@@ -131,9 +144,10 @@ def make_vec_env(
     adaptive law by default; any name of :data:`POLICY_NAMES`). ``normalize_reward`` scales the
     reward by a running estimate of the std of the ``gamma``-discounted return (``VecNormalize``),
     for training only: every evaluation env is built without it and scores the raw reward.
-    ``action_repeat``: control periods per agent step (the SB3 adapter's), for training; an
-    evaluation runs the 0.1 s task with :class:`ActionRepeatPolicy` instead; ``action_ramp`` ramps
-    each action in from the previous one over its periods instead of holding it (the adapter's). ``monitor`` records
+    ``action_repeat``: control periods per agent step
+    (:class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`), for training; an evaluation runs
+    the 0.1 s task with :class:`ActionRepeatPolicy` instead; ``action_ramp`` ramps each action in
+    from the previous one over its periods instead of holding it. ``monitor`` records
     each episode's raw return (minus the score) and length under the training policy
     (``VecMonitor``, inside any normalisation: SB3 logs them as ``rollout/ep_rew_mean``).
     ``rate_penalty`` (training only, like ``normalize_reward``): the reward the agent learns from
@@ -142,6 +156,7 @@ def make_vec_env(
     fraction of the force limits (:class:`ActionScaleVecEnv`, below the previous action the agent
     observes; in training and evaluation alike)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
+    from riser_gym.envs.sb3_transforms import ActionScaleVecEnv, PreviousActionVecEnv
     from riser_gym.wrappers import check_action_scale
 
     check_env_id(env_id)
@@ -179,21 +194,6 @@ def make_vec_env(
     return venv
 
 
-def agent_stack(config: dict) -> dict:
-    """The agent-side settings of :func:`make_vec_env` that a run's ``config.json`` fixes: the
-    same stack in training, in the periodic evaluation and in ``evaluate.py``."""
-    return {
-        "residual": config["residual"],
-        "alpha": config["alpha"],
-        "history": config["history"],
-        "normalize": config.get("normalize", False),
-        "smoothing": config.get("smoothing", 0.0),
-        "base": config.get("base", "adaptive"),
-        "previous_action": config.get("previous_action", False),
-        "action_scale": config.get("action_scale", 1.0),
-    }
-
-
 class RatePenaltyVecEnv(VecEnvWrapper):
     """A training reward that charges the task's rate cost ``factor`` times (``factor - 1``
     times more than the task): ``reward - (factor - 1) * info["rate_cost"]``. A smoothness
@@ -213,108 +213,6 @@ class RatePenaltyVecEnv(VecEnvWrapper):
         obs, rewards, dones, infos = self.venv.step_wait()
         extra = np.array([info["rate_cost"] for info in infos], dtype=np.float64)
         return obs, (rewards - (self.factor - 1.0) * extra).astype(rewards.dtype), dones, infos
-
-
-class ActionScaleVecEnv(VecEnvWrapper):
-    """The agent's action, clipped to ``[-1, 1]``, times ``scale`` in (0, 1]: its unit action is
-    ``scale`` of the force limits. Off-policy agents from scratch push their early actions to
-    the bounds, where the riser crashes; the good policies stay within 0.2-0.3 of the limits.
-    Agent-side: the task and its score are unchanged (the batched form of
-    :class:`riser_gym.wrappers.ActionScale`)."""
-
-    def __init__(self, venv: VecEnv, scale: float) -> None:
-        from riser_gym.wrappers import check_action_scale
-
-        super().__init__(venv)
-        self.scale = check_action_scale(scale)
-
-    def reset(self) -> np.ndarray:
-        return self.venv.reset()
-
-    def step_async(self, actions: np.ndarray) -> None:
-        # NaN passes the clip, so the task still refuses it by name
-        self.venv.step_async(np.clip(np.asarray(actions, dtype=float), -1.0, 1.0) * self.scale)
-
-    def step_wait(self):
-        return self.venv.step_wait()
-
-
-class PreviousActionVecEnv(VecEnvWrapper):
-    """The agent's observation extended by its own previous action (zero at an episode's start).
-
-    The task's rate cost ``w_du |a_k - a_{k-1}|^2`` depends on the previous action, which the 12
-    sensor signals do not show: without it a critic ``Q(obs, a)`` cannot tell what an action
-    costs at once, and SAC's critics ranked the states backwards (negative correlation with the
-    realised returns, ``results/diagnostics/sac_critic.py``). Agent-side: the task and its score
-    are unchanged."""
-
-    def __init__(self, venv: VecEnv) -> None:
-        from riser_gym.wrappers import previous_action_space
-
-        space = previous_action_space(venv.observation_space, venv.action_space)
-        super().__init__(venv, observation_space=space)
-        self._previous = np.zeros((venv.num_envs, venv.action_space.shape[0]), dtype=np.float32)
-        self._actions = self._previous.copy()
-
-    def reset(self) -> np.ndarray:
-        self._previous[:] = 0.0
-        return np.concatenate([self.venv.reset(), self._previous], axis=1)
-
-    def step_async(self, actions: np.ndarray) -> None:
-        self._actions = np.clip(np.asarray(actions, dtype=np.float32), -1.0, 1.0)
-        self.venv.step_async(actions)
-
-    def step_wait(self):
-        obs, rewards, dones, infos = self.venv.step_wait()
-        for e in np.flatnonzero(dones):
-            if "terminal_observation" in infos[e]:
-                infos[e]["terminal_observation"] = np.concatenate([infos[e]["terminal_observation"], self._actions[e]])
-        self._previous[:] = np.where(dones[:, None], 0.0, self._actions)
-        return np.concatenate([obs, self._previous], axis=1), rewards, dones, infos
-
-
-class ActionRepeatPolicy:
-    """A policy trained with ``action_repeat = k``, run on the plain 0.1 s task: it decides at
-    an episode's start and every ``k`` steps after, and holds its action in between (or, with
-    ``ramp``, ramps it in from its previous decision's, zero at an episode's start), exactly as
-    the training adapter did (SB3's ``predict`` protocol, per env of a batch). A recurrent
-    model's memory (RecurrentPPO's ``(h, c)``, each ``(layers, envs, size)``) advances at an
-    env's decisions only, as in training."""
-
-    def __init__(self, model, repeat: int, ramp: bool = False) -> None:
-        check_integer("action_repeat", repeat, 1)
-        self.model, self.repeat, self.ramp = model, repeat, bool(ramp)
-        self._actions: np.ndarray | None = None
-        self._start: np.ndarray | None = None
-        self._age = np.zeros(0, dtype=np.int64)
-
-    def predict(self, observation, state=None, episode_start=None, deterministic: bool = True):
-        observation = np.asarray(observation)
-        n = observation.shape[0]
-        if self._actions is None or len(self._actions) != n:
-            self._actions, self._age = None, np.zeros(n, dtype=np.int64)
-        due = self._age % self.repeat == 0
-        starts = np.zeros(n, dtype=bool)
-        if episode_start is not None:
-            starts = np.asarray(episode_start, dtype=bool).reshape(-1)
-            due |= starts
-        if self._actions is None or due.any():
-            actions, decided = self.model.predict(observation, state, episode_start, deterministic)
-            if state is not None and decided is not None and not due.all():  # the others keep theirs
-                decided = tuple(np.where(due[None, :, None], new, old) for new, old in zip(decided, state, strict=True))
-            state = decided
-            actions = np.clip(np.asarray(actions, dtype=np.float64), -1.0, 1.0)
-            if self._actions is None:
-                self._actions, self._start = actions.copy(), np.zeros_like(actions)
-                starts = np.ones(n, dtype=bool)
-            self._start[due] = np.where(starts[due, None], 0.0, self._actions[due])
-            self._actions[due] = actions[due]
-            self._age[due] = 0
-        self._age += 1
-        if not self.ramp:
-            return self._actions.astype(np.float32), state
-        fraction = (self._age / self.repeat)[:, None]
-        return (self._start + (self._actions - self._start) * fraction).astype(np.float32), state
 
 
 def zero_init_action_head(model) -> None:
@@ -374,21 +272,23 @@ def make_model(
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
     hp = dict(hyperparameters)
     single_threaded_learner()
-    # foreach: one call per update for all of a network's tensors instead of a Python loop over them
-    policy_kwargs = {"net_arch": list(hp.pop("net_arch")), "optimizer_kwargs": {"foreach": True}}
+    # the hyperparameters that are policy keywords (those not given are SB3's); foreach: one call
+    # per update for all of a network's tensors instead of a Python loop over them
+    policy_kwargs = {"optimizer_kwargs": {"foreach": True}}
+    if "net_arch" in hp:
+        policy_kwargs["net_arch"] = list(hp.pop("net_arch"))
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):
         policy_kwargs["squash_output"] = True
     if algo == "ppo_lstm":
-        shared = hp.pop("shared_lstm")
-        policy_kwargs.update(
-            lstm_hidden_size=hp.pop("lstm_hidden_size"),
-            n_lstm_layers=hp.pop("n_lstm_layers"),
-            shared_lstm=shared,
-            enable_critic_lstm=not shared,
-        )
-    if algo == "td3":
+        for key in ("lstm_hidden_size", "n_lstm_layers"):
+            if key in hp:
+                policy_kwargs[key] = hp.pop(key)
+        if "shared_lstm" in hp:
+            shared = hp.pop("shared_lstm")
+            policy_kwargs.update(shared_lstm=shared, enable_critic_lstm=not shared)
+    if algo == "td3" and "action_noise_std" in hp:
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
@@ -417,46 +317,68 @@ def read_run_config(run_dir: str | Path) -> dict:
 
 def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
     """``(run_dir, model_zip, normaliser_or_None)`` of a ``train.py`` run directory (its best
-    model if it kept one, else its final model) or of an SB3 model zip inside a run directory
-    (``best_model.zip``, ``final_model.zip`` or any other zip there), with clear errors when
-    the run's ``config.json`` or a normaliser the run needs is missing."""
+    policy, :meth:`agents.rundir.RunDir.best_policy`) or of an SB3 model zip inside a run
+    directory, with clear errors when the run's ``config.json`` or a normaliser the run needs is
+    missing."""
+    from agents.rundir import RunDir
+
     path = Path(name)
     if path.suffix == ".zip":
         if not path.is_file():
             raise ValueError(f"no model zip {path}")
-        run_dir, model_path = path.parent, path
+        run_dir, model = path.parent, path
         if not (run_dir / CONFIG).is_file():
             raise ValueError(
                 f"{path} needs the config.json of its run beside it (in {run_dir}) to rebuild the "
                 "env stack it was trained on"
             )
     elif path.is_dir():
-        run_dir = path
+        run_dir, model = path, None
         read_run_config(run_dir)
-        model_path = next((run_dir / f for f in (BEST_MODEL, FINAL_MODEL) if (run_dir / f).is_file()), None)
-        if model_path is None:
-            raise ValueError(f"{run_dir} has no best_model.zip or final_model.zip yet")
     else:
         raise ValueError(
             f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "
             f"zip, got {str(name)!r}"
         )
-    stem = model_path.name.removesuffix(".zip")
-    candidates = {BEST_MODEL.removesuffix(".zip"): BEST_NORMALIZER, FINAL_MODEL.removesuffix(".zip"): FINAL_NORMALIZER}
-    stats = run_dir / candidates.get(stem, f"{stem}_vecnormalize.pkl")
-    config = read_run_config(run_dir)
-    if config.get("normalize", False) and not stats.is_file():
-        raise ValueError(
-            f"{model_path} was trained on normalised observations: its statistics {stats.name} must "
-            f"be beside it in {run_dir}"
-        )
-    return run_dir, model_path, stats if stats.is_file() else None
+    model_path, stats = RunDir(run_dir).best_policy(model)
+    return run_dir, model_path, stats
+
+
+def evaluation_policy(model, config):
+    """The policy that runs ``model`` of the run ``config`` (a :class:`agents.run.RunConfig`) on
+    the 0.1 s task: the model itself, or under action repeat :class:`ActionRepeatPolicy`, which
+    decides, holds and ramps as training did."""
+    if config.action_repeat > 1:
+        from riser_gym.envs.sb3_transforms import ActionRepeatPolicy
+
+        return ActionRepeatPolicy(model, config.action_repeat, config.action_ramp)
+    return model
+
+
+def evaluation_stack(
+    model, config, n_envs: int, env_id: str | None = None, env_kwargs: dict | None = None, normalize_stats=None
+):
+    """``(policy, venv)`` that score ``model`` of the run ``config`` on ``n_envs`` envs of
+    ``env_id`` (the run's by default) with ``env_kwargs`` (the run's by default): the run's
+    agent-side stack without its training-only parts, and :func:`evaluation_policy`. The one
+    builder of the periodic evaluation (:class:`agents.callbacks.RunCallback`) and of
+    ``evaluate.py`` (:func:`load_policy`); ``normalize_stats``: a saved normaliser to load."""
+    venv = make_vec_env(
+        env_id or config.env,
+        n_envs,
+        config.env_kwargs if env_kwargs is None else env_kwargs,
+        normalize_stats=normalize_stats,
+        **config.agent_stack,
+    )
+    return evaluation_policy(model, config), venv
 
 
 def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = None):
     """``(policy, venv)`` for a baseline name (``zero, pd, sgn, adaptive, ...``), a run directory
     of ``train.py`` or an SB3 model zip in one (:func:`model_files`), with the env stack the
     policy expects."""
+    from agents.run import RunConfig
+
     if name in POLICY_NAMES:
         venv = make_vec_env(env_id, n_envs, env_kwargs)
         return POLICY_NAMES[name].from_env(venv), venv
@@ -466,11 +388,7 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
         venv = make_vec_env(env_id, n_envs, env_kwargs)
         return APGPolicy.load(name, venv), venv
     run_dir, model_path, stats = model_files(name)
-    config = read_run_config(run_dir)
-    merged_kwargs = dict(config.get("env_kwargs") or {})
-    merged_kwargs.update(env_kwargs or {})
-    venv = make_vec_env(env_id, n_envs, merged_kwargs, normalize_stats=stats, **agent_stack(config))
-    model = algorithm_class(config["algo"]).load(model_path, device="cpu")
-    repeat = int(config.get("action_repeat", 1))
-    ramp = bool(config.get("action_ramp", False))
-    return (ActionRepeatPolicy(model, repeat, ramp) if repeat > 1 else model), venv
+    config = RunConfig.load(run_dir)
+    model = algorithm_class(config.algo).load(model_path, device="cpu")
+    merged_kwargs = {**config.env_kwargs, **(env_kwargs or {})}
+    return evaluation_stack(model, config, n_envs, env_id, merged_kwargs, normalize_stats=stats)
