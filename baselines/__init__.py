@@ -10,6 +10,9 @@ one for a registered task, single or batched):
 - :class:`AdaptiveKFController`, :class:`SgnKFController`, :class:`PDKFController`
   (``adaptive_kf``, ``sgn_kf``, ``pd_kf``): the laws above on the filter's estimated rates.
 
+The names, classes and table labels are one table, :data:`baselines.registry.BASELINES`
+(``BASELINE_NAMES`` its names in table order, ``REFERENCE`` the adaptive law's name).
+
 Imported lazily: ``import baselines`` costs nothing until a controller is asked for.
 """
 
@@ -18,6 +21,9 @@ from __future__ import annotations
 import importlib
 
 _WHERE = {
+    "BASELINES": "baselines.registry",
+    "BASELINE_NAMES": "baselines.registry",
+    "REFERENCE": "baselines.registry",
     "AdaptiveGains": "baselines.adaptive",
     "AdaptiveRobustController": "baselines.adaptive",
     "SgnAdaptiveController": "baselines.adaptive",

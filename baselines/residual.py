@@ -24,32 +24,18 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from baselines.registry import BASELINES, baseline_class
 from riser_gym.checks import check_number
 
 __all__ = ["BASE_LAWS", "ResidualCore", "ResidualWrapper", "base_law", "base_law_class", "make_residual_env"]
 
-#: The base laws by name (``evaluate.py``'s names) and where they live.
-BASE_LAWS = {
-    "zero": "baselines.classical:ZeroController",
-    "pd": "baselines.classical:PDController",
-    "sgn": "baselines.adaptive:SgnAdaptiveController",
-    "adaptive": "baselines.adaptive:AdaptiveRobustController",
-    "adaptive_pd": "baselines.adaptive_pd:AdaptivePDController",
-    "lqg": "baselines.lqg:LQGController",
-    "adaptive_kf": "baselines.estimated_rates:AdaptiveKFController",
-    "sgn_kf": "baselines.estimated_rates:SgnKFController",
-    "pd_kf": "baselines.estimated_rates:PDKFController",
-}
+#: The base laws by name (``evaluate.py``'s names) and where they live: the baseline registry's.
+BASE_LAWS = {name: baseline.target for name, baseline in BASELINES.items()}
 
 
 def base_law_class(name: str) -> type:
     """The controller class of ``name`` in :data:`BASE_LAWS` (imported on demand)."""
-    import importlib
-
-    if name not in BASE_LAWS:
-        raise ValueError(f"base must be one of {sorted(BASE_LAWS)}, got {name!r}")
-    module, cls = BASE_LAWS[name].split(":")
-    return getattr(importlib.import_module(module), cls)
+    return baseline_class(name)
 
 
 def base_law(name: str, env):

@@ -1,0 +1,60 @@
+"""The one table of the model-based baselines: each name ``evaluate.py --policies`` takes, the
+controller class it builds and the name the results tables print.
+
+Every list of baseline names in the project reads this table (the residual base laws,
+``evaluate.py``, the results manifest), so a new controller is added here once. Only the
+standard library: importing the table imports no controller.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+__all__ = ["BASELINES", "BASELINE_NAMES", "REFERENCE", "Baseline", "baseline_class"]
+
+
+@dataclass(frozen=True)
+class Baseline:
+    """One model-based controller: ``target`` is ``"module:Class"`` (a ``from_env`` class)."""
+
+    name: str
+    target: str
+    label: str
+
+    def load(self) -> type:
+        """The controller class (imported on demand)."""
+        module, cls = self.target.split(":")
+        return getattr(importlib.import_module(module), cls)
+
+
+#: The paper's adaptive robust law: every score is also reported relative to it.
+REFERENCE = "adaptive"
+
+#: The baselines in the order the tables list them.
+BASELINES: dict[str, Baseline] = {
+    b.name: b
+    for b in (
+        Baseline("zero", "baselines.classical:ZeroController", "zero control"),
+        Baseline("pd", "baselines.classical:PDController", "tuned PD"),
+        Baseline("sgn", "baselines.adaptive:SgnAdaptiveController", "sgn law (58)-(61)"),
+        Baseline("adaptive", "baselines.adaptive:AdaptiveRobustController", "adaptive law (14)-(21)"),
+        Baseline("adaptive_pd", "baselines.adaptive_pd:AdaptivePDController", "adaptive law + tuned PD"),
+        Baseline("lqg", "baselines.lqg:LQGController", "LQG (Kalman filter + LQR on the env's cost)"),
+        Baseline(
+            "adaptive_kf", "baselines.estimated_rates:AdaptiveKFController", "adaptive law on Kalman-filter rates"
+        ),
+        Baseline("sgn_kf", "baselines.estimated_rates:SgnKFController", "sgn law on Kalman-filter rates"),
+        Baseline("pd_kf", "baselines.estimated_rates:PDKFController", "tuned PD on Kalman-filter rates"),
+    )
+}
+
+#: The names, in table order.
+BASELINE_NAMES: tuple[str, ...] = tuple(BASELINES)
+
+
+def baseline_class(name: str) -> type:
+    """The controller class of the baseline ``name`` (``ValueError`` for an unknown name)."""
+    if name not in BASELINES:
+        raise ValueError(f"base must be one of {sorted(BASELINES)}, got {name!r}")
+    return BASELINES[name].load()
