@@ -1,8 +1,15 @@
 """Intervals and their formatting, in one place for every table of the project (evaluate.py,
-the sweep summaries, results/aggregate.py, the learning curves): the mean of a sample with the
-half-width of its 95 % Student-t interval, exactly 0 for identical samples (the deterministic
-nominal task) rather than a rounding residue, and the texts ``mean ± half`` and ``+x% ± y%``.
-Only numpy and the standard library."""
+the sweep summaries, the results tables and learning curves).
+
+- :func:`summarize` / :func:`interval`: the mean of a sample with the half-width of its 95 %
+  Student-t interval, exactly 0 for identical samples (the deterministic nominal task) rather
+  than a rounding residue. rliable has no parametric interval; the tables report this one over
+  the training seeds, as the per-seed means are few and close to normal.
+- :func:`iqm` and :func:`iqm_interval`: the interquartile mean and its stratified-bootstrap 95 %
+  interval (Agarwal et al., NeurIPS 2021), computed by ``rliable`` (imported on demand, so that
+  ``evaluate.py`` needs only numpy here).
+- :func:`format_stat`, :func:`format_percent`: the texts ``mean ± half`` and ``+x% ± y%``.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +17,20 @@ import math
 
 import numpy as np
 
-__all__ = ["format_percent", "format_stat", "interval", "summarize", "t_quantile_975"]
+__all__ = [
+    "BOOTSTRAP_REPS",
+    "format_percent",
+    "format_stat",
+    "interval",
+    "iqm",
+    "iqm_interval",
+    "summarize",
+    "t_quantile_975",
+]
+
+#: Bootstrap replications of :func:`iqm_interval`: enough for two significant digits of a
+#: 95 % bound, few enough that the results tables rebuild in seconds.
+BOOTSTRAP_REPS = 2000
 
 # two-sided 95% Student-t quantiles for 1..30 degrees of freedom
 _T975 = (
@@ -73,6 +93,53 @@ def interval(values) -> tuple[float, float]:
     """``(mean, half-width)`` of :func:`summarize`."""
     stat = summarize(values)
     return stat["mean"], stat["ci95"]
+
+
+def iqm(scores) -> float:
+    """The interquartile mean (the mean of the middle 50 %) of all values of ``scores``
+    (``rliable.metrics.aggregate_iqm``): robust to one outlying seed, as a mean is not."""
+    from rliable import metrics
+
+    return float(metrics.aggregate_iqm(np.asarray(scores, dtype=float)))
+
+
+def iqm_interval(scores, reps: int = BOOTSTRAP_REPS, seed: int = 0) -> tuple[float, float, float]:
+    """``(iqm, low, high)``: the IQM of ``scores`` and its 95 % stratified-bootstrap interval.
+
+    Args:
+        scores: a ``(runs, tasks)`` matrix (here training seeds x held-out episodes), or a vector
+            of runs on one task. Runs are resampled within each task and the tasks are resampled
+            too (rliable's ``task_bootstrap``), so a baseline's one run still gets the spread over
+            its episodes, and the deterministic nominal task (identical episodes) only that of
+            its seeds.
+        reps: bootstrap replications.
+        seed: the bootstrap's random state: the same scores give the same interval.
+    """
+    import warnings
+
+    from rliable import library, metrics
+
+    scores = np.asarray(scores, dtype=float)
+    if scores.ndim == 1:
+        scores = scores[:, None]
+    # rliable's StratifiedBootstrap draws its indices from numpy's global generator, whatever
+    # random_state says: seed that for the call and give the caller's state back afterwards.
+    state = np.random.get_state()  # noqa: NPY002
+    np.random.seed(seed)  # noqa: NPY002
+    try:
+        with warnings.catch_warnings():  # arch deprecates RandomState, which rliable still passes
+            warnings.simplefilter("ignore", FutureWarning)
+            point, bounds = library.get_interval_estimates(
+                {"x": scores},
+                lambda x: np.array([metrics.aggregate_iqm(x)]),
+                reps=reps,
+                task_bootstrap=True,
+                random_state=np.random.RandomState(seed),
+            )
+    finally:
+        np.random.set_state(state)  # noqa: NPY002
+    low, high = bounds["x"][:, 0]
+    return float(point["x"][0]), float(low), float(high)
 
 
 def format_stat(stat: dict, scale: float = 1.0, digits: int = 3) -> str:

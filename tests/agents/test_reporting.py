@@ -27,3 +27,28 @@ def test_texts():
     assert format_stat({"mean": 54.31, "ci95": math.nan}) == "54.3"
     assert format_percent(-0.4987, 0.018) == "-49.9% ± 1.8%"
     assert format_percent(0.25) == "+25.0%" and format_percent(math.nan) == ""
+
+
+def test_interquartile_mean_drops_the_outer_quarters():
+    from agents.reporting import iqm
+
+    assert iqm([1.0, 2.0, 3.0, 4.0, 100.0]) == pytest.approx(3.0)  # the outlier is dropped
+    assert iqm([5.0, 1.0, 3.0, 7.0]) == pytest.approx(4.0)  # the middle two of four
+    assert iqm([[1.0, 2.0], [3.0, 4.0]]) == pytest.approx(2.5)  # over all values of a matrix
+
+
+def test_iqm_interval_is_a_reproducible_stratified_bootstrap():
+    from agents.reporting import iqm, iqm_interval
+
+    values = np.random.default_rng(0).normal(10.0, 1.0, 40)
+    point, low, high = iqm_interval(values, reps=500)
+    assert point == pytest.approx(iqm(values)) and low < point < high and high - low < 1.5
+    state = np.random.get_state()[1].copy()  # noqa: NPY002
+    assert iqm_interval(values, reps=500) == (point, low, high)  # seeded
+    np.testing.assert_array_equal(np.random.get_state()[1], state)  # noqa: NPY002 (left as it was)
+    # one run over identical episodes (the deterministic nominal task's baselines): no spread
+    assert iqm_interval(np.full((1, 20), 235.9), reps=200)[1:] == pytest.approx((235.9, 235.9))
+    # several runs on identical episodes: the spread is the runs'
+    runs = np.repeat([[1.0], [2.0], [3.0], [4.0], [5.0]], 20, axis=1)
+    _, low, high = iqm_interval(runs, reps=500)
+    assert 1.0 <= low < 3.0 < high <= 5.0
