@@ -1,15 +1,29 @@
-"""Headline tables of the benchmark from evaluate.py's per-episode CSVs.
+"""The benchmark's tables and figure, generated from evaluate.py's per-episode CSVs and the manifest.
 
-    python results/aggregate.py results/RiserVessel3D-v1 results/RiserVessel3DRandom-v1
+    python -m results.aggregate            # after python -m results.reproduce has evaluated
 
-A policy's score relative to the adaptive law is computed per episode, paired on the episode
-seed. For the baselines the 95% Student-t interval is over the held-out episodes. For agents
-trained with several seeds (run directories named ``..._s<seed>``) it is over the training
-seeds: each seed's mean over the episodes is one sample (on the deterministic nominal task the
-episodes are all alike, so the seeds are the only source of spread); the per-seed means are
-listed beside it. Writes ``results/headline.md`` and ``results/headline.json``, and the
-README's headline table (between its ``headline:table`` markers) from the JSON: the README
-is never edited by hand there (``tests/project/test_results.py`` checks that the two agree).
+One row per task and experiment family (``results/experiments.yaml``) or baseline
+(``baselines/registry.py``). A row's score relative to the adaptive law is computed per episode,
+paired on the episode seed. For a baseline the 95 % Student-t interval is over the held-out
+episodes; for a trained family it is over the training seeds (each seed's mean over the episodes
+is one sample: on the deterministic nominal task the episodes are all alike, so the seeds are the
+only spread). The interquartile mean of the same samples of the cost normalised by the law's,
+with its 95 % bootstrap interval (rliable, :mod:`agents.reporting`), is the figure's.
+
+Writes, from the rows (``results/benchmark.json``):
+
+- ``results/benchmark.md``: every current and ablation row, uniform columns, with the budget read
+  from the models' ``config.json`` / ``apg.json`` and links to the models;
+- ``results/legacy.md``: the ``-v0`` rows;
+- ``results/benchmark.png``: the headline rows' IQM intervals;
+- the README's headline table (between its ``headline:table`` markers): the headline baselines
+  and each method's current row;
+- every quoted number in README.md and results/README.md, written
+  ``<!--q TASK ROW FIELD-->value<!---->`` (TASK ``nominal``/``random``, ROW a baseline name or
+  experiment id, FIELD one of :data:`QUOTE_FIELDS`): the prose is never edited by hand there.
+
+``tests/project/test_results.py`` checks that every generated file is what this module makes
+from the committed CSVs.
 """
 
 from __future__ import annotations
@@ -18,68 +32,116 @@ import csv
 import json
 import math
 import re
-import sys
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from agents.reporting import interval
+from agents.reporting import format_percent, format_stat, interval, iqm_interval
+from results.manifest import MODELS, RESULTS, ROOT, Manifest, load
 
-ORDER = ["zero", "pd", "sgn", "adaptive", "adaptive_pd", "lqg", "adaptive_kf", "sgn_kf", "pd_kf"]
-ROOT = Path(__file__).resolve().parents[1]
-#: The README's names of the policies (group names of :func:`group_name`); others print as they are.
-LABELS = {
-    "zero": "zero control",
-    "pd": "tuned PD",
-    "sgn": "sgn law (58)-(61)",
-    "adaptive": "**adaptive law (14)-(21)**",
-    "adaptive_pd": "adaptive law + tuned PD",
-    "adaptive_kf": "adaptive law on Kalman-filter rates",
-    "sgn_kf": "sgn law on Kalman-filter rates",
-    "pd_kf": "tuned PD on Kalman-filter rates",
-    "lqg": "**LQG** (Kalman filter + LQR on the env's cost)",
-    "ppo scratch": "**PPO from scratch, the recipe (1 s decisions ramped in), 2M env steps**",
-    "ppo scratch hold": "PPO from scratch, the recipe with held decisions (before the ramp), 2M env steps",
-    "apg": "**APG**: MLP trained through the differentiable model, 400 updates",
-    "apg residual": "APG, residual on the adaptive law (alpha 0.5), 400 updates",
-    "apg residual rate50": "APG, residual on the adaptive law, rate cost x50 in training",
-    "apg residual on pd": "APG, residual on the tuned PD (through the law), 5 s windows",
-    "apg residual on pd w200": "APG, residual on the tuned PD (through the law), 20 s windows",
-    "apg residual on pd w500": "APG, residual on the tuned PD (through the law), 50 s windows",
-    "apg residual on lqg": "APG, residual on LQG (the law held constant), 5 s windows",
-    "sac scratch": "**SAC from scratch, the recipe (force bounded to 15 % of the limits), 1M env steps**",
-    "sac scratch unbounded": "SAC from scratch, the recipe before the force bound, 300k env steps",
-    "td3 scratch": "TD3 from scratch, SAC's fixes and the force bound, 1M env steps",
-    "ppo lstm scratch": "recurrent PPO (LSTM) from scratch, PPO's recipe, 2M env steps",
-    "ppo residual horizon 2M": "**residual PPO on the adaptive law, gamma 0.999, GAE lambda 0.99 (its recipe), 2M**",
-    "ppo residual recipe 2M": "residual PPO on the adaptive law, gamma 0.99 (the random task's recipe), 2M",
-    "ppo residual recipe 1M": "residual PPO on the adaptive law, gamma 0.99, 1M",
-    "ppo residual recipe 2M on pd": "residual PPO on the tuned PD, gamma 0.99, 2M",
-    "sac residual recipe": "residual SAC on the adaptive law, the recipe (alpha 0.1), 300k",
-    "sac residual recipe on pd": "residual SAC on the tuned PD, the recipe (alpha 0.1), 300k",
-    "td3 residual recipe": "residual TD3 on the adaptive law, the recipe (alpha 0.1, policy delay 8), 300k",
-    "td3 residual recipe on pd": "residual TD3 on the tuned PD, the recipe (alpha 0.1, policy delay 8), 300k",
-    "ppo plain": "PPO from scratch, 50k",
-    "sac plain": "SAC from scratch, 50k",
-    "sac residual": "residual SAC, 50k",
-    "ppo residual": "residual PPO, 50k",
-    "ppo residual 150k": "residual PPO, 150k",
-    "ppo residual lr3e-5 150k": "residual PPO, lr 3e-5, 150k",
-    "ppo residual smooth 150k": "residual PPO, smoothing 0.9, 150k",
-    "ppo residual on pd": "residual PPO on the tuned PD, 50k",
-    "ppo residual smooth on pd": "residual PPO on the tuned PD, smoothing 0.9, 50k",
-}
 README_MARKERS = ("<!-- headline:table -->", "<!-- /headline:table -->")
+FIGURE_MARKERS = ("<!-- headline:figure -->", "<!-- /headline:figure -->")
+QUOTE = re.compile(r"<!--q (\S+?) (\S+?) (\S+?)-->(.*?)<!---->", re.DOTALL)
+PAGES_WITH_QUOTES = (ROOT / "README.md", RESULTS / "README.md")
+BENCHMARK_JSON = RESULTS / "benchmark.json"
+HEADLINE_ROWS = 12  # the issue's bound: the README's table is the result at a glance
 
 
-def group_name(label: str) -> tuple[str, int | None]:
-    match = re.search(r"_s(\d+)$", label)
-    if not match:
-        return label, None
-    base = label[: match.start()]
-    base = re.sub(r"^RiserVessel3D(Random)?-v\d+_", "", base)
-    return base.replace("_", " "), int(match.group(1))
+# ---------------------------------------------------------------- rows from the CSVs
+
+
+def _budget(model_dir: Path) -> str:
+    """The training budget a model's own record states: env steps (agent steps times the action
+    repeat) for an SB3 run, updates for APG."""
+    config = model_dir / "config.json"
+    if config.exists():
+        c = json.loads(config.read_text())
+        return f"{_count(c['timesteps'] * c.get('action_repeat', 1))} env steps"
+    c = json.loads((model_dir / "apg.json").read_text())
+    return f"{c['iterations']} updates of {c['window'] / 10:g} s windows"
+
+
+def _count(n: int) -> str:
+    if n >= 1_000_000 and n % 100_000 == 0:
+        return f"{n / 1e6:g}M"
+    if n >= 1000 and n % 1000 == 0:
+        return f"{n // 1000}k"
+    return str(n)
+
+
+def evaluate_rows(eval_dir: Path, manifest: Manifest) -> dict[str, dict]:
+    """``{row: entry}`` for one task from its ``episodes.csv``: each baseline and each experiment
+    family, paired with the reference (and the tuned PD) on the same episodes."""
+    rows = list(csv.DictReader(open(eval_dir / "episodes.csv")))
+    by_policy: dict[str, dict[int, dict]] = defaultdict(dict)
+    for r in rows:
+        by_policy[r["policy"]][int(r["seed"])] = r
+    reference = {s: float(r["score"]) for s, r in by_policy[manifest.reference].items()}
+    pd_scores = {s: float(r["score"]) for s, r in by_policy["pd"].items()}
+    episodes = sorted(reference)
+    groups: dict[str, list[tuple[int | None, str]]] = defaultdict(list)  # row -> [(train seed, policy)]
+    for policy in by_policy:
+        if policy in manifest.baselines:
+            groups[policy].append((None, policy))
+        else:
+            experiment, _, seed = manifest.locate(policy)
+            groups[experiment.id].append((seed, policy))
+    out = {}
+    for name in [*manifest.baselines, *manifest.experiments]:
+        if name not in groups:
+            continue
+        members = sorted(groups[name], key=lambda m: (m[0] is None, m[0]))
+        score = np.array([[float(by_policy[p][s]["score"]) for s in episodes] for _, p in members])  # (seeds, eps)
+        ratio = score / np.array([reference[s] for s in episodes])
+        ratio_pd = score / np.array([pd_scores[s] for s in episodes])
+        trained = members[0][0] is not None
+        # one sample per training seed for a family, per episode for a baseline
+        samples = (lambda m: m.mean(axis=1)) if trained else (lambda m: m[0])
+        point, low, high = iqm_interval(samples(ratio))
+        entry = {
+            "kind": "experiment" if trained else "baseline",
+            "score": interval(samples(score)),
+            "relative": interval(samples(ratio) - 1.0),
+            "relative_to_pd": interval(samples(ratio_pd) - 1.0),
+            "iqm_normalized": [point, low, high],
+            "samples": "training seeds" if trained else "episodes",
+            "chattering": float(np.mean([float(by_policy[p][s]["chattering"]) for _, p in members for s in episodes])),
+            "diverged": int(sum(int(float(by_policy[p][s]["diverged"])) for _, p in members for s in episodes)),
+            "episodes": int(score.size),
+            "seeds": [m[0] for m in members] if trained else [],
+            "per_seed_relative": {str(m[0]): float(v) for m, v in zip(members, ratio.mean(axis=1) - 1.0, strict=True)}
+            if trained
+            else {},
+        }
+        if trained:
+            experiment = manifest.experiments[name]
+            env_id = experiment.env_for(eval_dir.name)
+            budgets = {_budget(MODELS / experiment.run_name(env_id, s)) for s in entry["seeds"]}
+            entry.update(trained_on=env_id, status=experiment.status[env_id], budget=" / ".join(sorted(budgets)))
+        out[name] = entry
+    return out
+
+
+def aggregate(manifest: Manifest | None = None) -> dict[str, dict]:
+    """``{task: {row: entry}}`` for every task of the manifest, from ``results/<task>/``."""
+    manifest = manifest or load()
+    return {task: evaluate_rows(RESULTS / task, manifest) for task in manifest.tasks.values()}
+
+
+# ---------------------------------------------------------------- the texts
+
+
+def _seed_count(entry: dict) -> str:
+    n = len(entry["seeds"])
+    return f"{n} seed" + ("s" if n != 1 else "")
+
+
+def _relative(entry: dict, key: str = "relative", digits: int = 0) -> str:
+    """``-57% ± 1%``; no interval where the samples are identical (the nominal task's
+    baselines) or a family has one seed."""
+    value, half = entry[key]
+    return format_percent(value, math.nan if half == 0 else half, digits)
 
 
 def _cell(entry: dict | None, reference: bool) -> str:
@@ -90,115 +152,317 @@ def _cell(entry: dict | None, reference: bool) -> str:
     if reference:
         text = f"{score} (reference)"
     else:
-        rel, half = 100 * entry["relative"][0], 100 * entry["relative"][1]
-        if math.isnan(half):  # one training seed: no interval across seeds
-            text = f"{score} ({rel:+.0f}%, 1 seed)"
+        rel = _relative(entry)
+        if entry["kind"] == "experiment" and len(entry["seeds"]) == 1:
+            text = f"{score} ({rel}, 1 seed)"
         else:
-            text = f"{score} ({rel:+.0f}%)" if half == 0 else f"{score} ({rel:+.0f}% ± {half:.0f}%)"
+            text = f"{score} ({rel})"
     if entry["diverged"]:
         text += f", **{entry['diverged']}/{entry['episodes']} diverged**"
     return text
 
 
-def readme_table(headline: dict) -> str:
-    """The README's headline table (one column per task) from ``results/headline.json``."""
-    envs = list(headline)
-    names = list(dict.fromkeys(n for env in envs for n in headline[env]))
-    known = list(LABELS)
-    names = [n for n in known if n in names] + sorted(n for n in names if n not in known)
+def headline_rows(manifest: Manifest) -> list[tuple[str, dict[str, str]]]:
+    """``[(label, {task: row})]``: the headline baselines, then each method's current row per task."""
+    from baselines.registry import BASELINES
+
+    rows = []
+    for name, headline in manifest.baselines.items():
+        if headline:
+            label = BASELINES[name].label
+            label = f"**{label}**" if name == manifest.reference else label
+            rows.append((label, {task: name for task in manifest.tasks.values()}))
+    methods: dict[str, dict[str, str]] = {}
+    for experiment in manifest.experiments.values():
+        for task in manifest.tasks.values():
+            env_id = experiment.env_for(task)
+            if env_id is not None and experiment.status[env_id] == "current":
+                if task in methods.setdefault(experiment.method, {}):
+                    raise ValueError(f"experiments.yaml: two current {experiment.method} rows on {task}")
+                methods[experiment.method][task] = experiment.id
+    rows += [(method, cells) for method, cells in methods.items()]
+    if len(rows) > HEADLINE_ROWS:
+        raise ValueError(f"the headline has {len(rows)} rows, at most {HEADLINE_ROWS}")
+    return rows
+
+
+def readme_table(benchmark: dict, manifest: Manifest) -> str:
+    """The README's headline table (one column per task)."""
+    tasks = list(manifest.tasks.values())
     lines = [
-        "| policy | " + " | ".join(f"`{env}` score (vs adaptive)" for env in envs) + " |",
-        "|---|" + "---|" * len(envs),
+        "| policy | " + " | ".join(f"`{task}` score (vs adaptive)" for task in tasks) + " |",
+        "|---|" + "---|" * len(tasks),
     ]
-    for n in names:
-        cells = [_cell(headline[env].get(n), n == "adaptive") for env in envs]
-        lines.append(f"| {LABELS.get(n, n)} | " + " | ".join(cells) + " |")
+    for label, cells in headline_rows(manifest):
+        texts = [_cell(benchmark[t].get(cells.get(t, "")), cells.get(t) == manifest.reference) for t in tasks]
+        lines.append(f"| {label} | " + " | ".join(texts) + " |")
     return "\n".join(lines)
 
 
-def write_readme_table(headline: dict, readme: Path = ROOT / "README.md") -> None:
-    text = readme.read_text()
-    start, end = README_MARKERS
+def _row_label(name: str, manifest: Manifest) -> tuple[str, str]:
+    """``(method, label)`` of a row."""
+    from baselines.registry import BASELINES
+
+    if name in manifest.baselines:
+        return "baseline", BASELINES[name].label
+    experiment = manifest.experiments[name]
+    return experiment.method, experiment.label
+
+
+def _models(name: str, entry: dict, manifest: Manifest, page_dir: Path) -> str:
+    experiment = manifest.experiments[name]
+    links = []
+    for seed in entry["seeds"]:
+        target = (MODELS / experiment.run_name(entry["trained_on"], seed)).relative_to(page_dir)
+        links.append(f"[{seed}]({target.as_posix()})")
+    return " ".join(links)
+
+
+def _table(benchmark: dict, manifest: Manifest, statuses: tuple[str, ...], page_dir: Path) -> str:
+    """One section per task, one uniform row per baseline and family of the given statuses."""
+    sections = []
+    for task in manifest.tasks.values():
+        lines = [
+            f"### `{task}`",
+            "",
+            "| method | row | status | score (mean ± 95% CI) | vs adaptive law (paired) | vs tuned PD (paired) "
+            "| IQM of cost / law's [95% CI] | chattering [N/s] | diverged | budget | training seeds (models) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
+        ]
+        for name, entry in benchmark[task].items():
+            baseline = entry["kind"] == "baseline"
+            if baseline and "legacy" in statuses or not baseline and entry["status"] not in statuses:
+                continue
+            method, label = _row_label(name, manifest)
+            status = "reference" if name == manifest.reference else ("baseline" if baseline else entry["status"])
+            rel = "reference" if name == manifest.reference else _relative(entry, digits=1)
+            rel_pd = "reference" if name == "pd" else _relative(entry, "relative_to_pd", digits=1)
+            point, low, high = entry["iqm_normalized"]
+            stat = {"mean": entry["score"][0], "ci95": entry["score"][1]}
+            seeds = "-" if baseline else _models(name, entry, manifest, page_dir)
+            lines.append(
+                f"| {method} | {label} (`{name}`) | {status} | {format_stat(stat, digits=4)} | {rel} | {rel_pd} "
+                f"| {point:.3f} [{low:.3f}, {high:.3f}] | {entry['chattering']:.3g} "
+                f"| {entry['diverged']}/{entry['episodes']} | {entry.get('budget', '-')} | {seeds} |"
+            )
+        sections.append("\n".join(lines))
+    return "\n\n".join(sections)
+
+
+def _protocol(manifest: Manifest) -> str:
+    last = manifest.seed + manifest.episodes - 1
+    return (
+        f"Episode cost (lower is better) on {manifest.episodes} held-out episodes per model (seeds "
+        f'{manifest.seed}-{last}; models were selected on validation seeds 10000+). "vs" columns are '
+        "paired on the episode seed; the 95% Student-t interval is over the training seeds for a trained "
+        "row (each seed's mean over the episodes is one sample; none with one seed) and over the episodes "
+        "for a baseline (the nominal task is deterministic: no spread). The IQM column is the "
+        "interquartile mean of the episode cost divided by the adaptive law's on the same episode, with "
+        "its 95% bootstrap interval over the same samples (rliable). The budget is read from "
+        "each model's `config.json` (`apg.json`)."
+    )
+
+
+def benchmark_md(benchmark: dict, manifest: Manifest) -> str:
+    """``results/benchmark.md``: the current and ablation rows, and how each family was trained."""
+    lines = [
+        "# Benchmark",
+        "",
+        "Generated by `python -m results.aggregate` (run by `bash results/reproduce.sh`) from "
+        "[`experiments.yaml`](experiments.yaml) and the held-out evaluations `<task>/episodes.csv`; "
+        "do not edit. The headline rows are in the [README](../README.md); the `-v0` rows in "
+        "[`legacy.md`](legacy.md); what each study measured in [`studies/`](studies/).",
+        "",
+        _protocol(manifest),
+        "",
+        "![IQM of each headline row's cost relative to the adaptive law](benchmark.png)",
+        "",
+        _table(benchmark, manifest, ("current", "ablation"), RESULTS),
+        "",
+        "### How each family was trained",
+        "",
+        "`{env}` and `{seed}` as in the table; the run directory is then copied to `models/<env>_<id>_s<seed>/`.",
+        "",
+        "| id | method | command | study |",
+        "|---|---|---|---|",
+    ]
+    for experiment in manifest.experiments.values():
+        if set(experiment.status.values()) == {"legacy"}:
+            continue
+        commands = sorted(set(experiment.train.values()))
+        if len(commands) == 1:
+            command = f"`{commands[0]}`"
+        else:
+            command = "; ".join(f"{env}: `{cmd}`" for env, cmd in experiment.train.items())
+        study = f"[{Path(experiment.study).stem}]({experiment.study})" if experiment.study else "-"
+        if experiment.curves == "validation":
+            curves = [f"curves/{env}_{experiment.id}.png" for env in experiment.envs]
+            study += (
+                " (curves: "
+                + ", ".join(
+                    f"[{manifest.alias(_task(env, manifest))}]({c})"
+                    for env, c in zip(experiment.envs, curves, strict=True)
+                )
+                + ")"
+            )
+        elif experiment.curves == "apg":
+            study += " ([curves](curves/apg.png))"
+        command = command.replace("|", "\\|")
+        lines.append(f"| `{experiment.id}` | {experiment.method} | {command} | {study} |")
+    return "\n".join(lines) + "\n"
+
+
+def _task(env_id: str, manifest: Manifest) -> str:
+    """The evaluated task of a training env id."""
+    from results.manifest import task_name
+
+    return next(t for t in manifest.tasks.values() if task_name(t) == task_name(env_id))
+
+
+def legacy_md(benchmark: dict, manifest: Manifest) -> str:
+    """``results/legacy.md``: the agents of the ``-v0`` era, scored on the current tasks."""
+    commands = sorted(
+        {cmd for e in manifest.experiments.values() for env, cmd in e.train.items() if e.status[env] == "legacy"}
+    )
+    return "\n".join(
+        [
+            "# Legacy rows: the `-v0` agents",
+            "",
+            "Generated by `python -m results.aggregate`; do not edit. The first agents of the benchmark, "
+            "trained on the `-v0` tasks for 50-150k env steps with the library defaults of the time "
+            "(their best-model selection used the `-v0` score) and scored here on the current tasks, "
+            "which differ only on crashed episodes (since `-v1` a crash is charged the limit's cost for "
+            "the rest of the episode: [CHANGELOG](../CHANGELOG.md)). From scratch they diverge. What was "
+            "tried then and how it read: [`studies/early_residual.md`](studies/early_residual.md).",
+            "",
+            _protocol(manifest),
+            "",
+            _table(benchmark, manifest, ("legacy",), RESULTS),
+            "",
+            "Trained by " + ", ".join(f"`{c}`" for c in commands) + ", then `bash results/collect.sh`.",
+            "",
+        ]
+    )
+
+
+# ---------------------------------------------------------------- quotes in the prose
+
+QUOTE_FIELDS = ("score", "score_ci", "vs_adaptive", "vs_pd", "diverged", "seeds")
+
+
+def quote(benchmark: dict, manifest: Manifest, task: str, row: str, what: str) -> str:
+    """The text of one quoted number (see the module docstring)."""
+    entry = benchmark[manifest.tasks[task]][row]
+    if what == "score":
+        return f"{entry['score'][0]:.4g}"
+    if what == "score_ci":
+        return format_stat({"mean": entry["score"][0], "ci95": entry["score"][1]}, digits=4)
+    if what == "vs_adaptive":
+        return _relative(entry, digits=1)
+    if what == "vs_pd":
+        return _relative(entry, "relative_to_pd", digits=1)
+    if what == "diverged":
+        return f"{entry['diverged']}/{entry['episodes']}"
+    if what == "seeds":
+        return _seed_count(entry)
+    raise ValueError(f"quote field must be one of {QUOTE_FIELDS}, got {what!r}")
+
+
+def with_quotes(text: str, benchmark: dict, manifest: Manifest) -> str:
+    """``text`` with every quoted number rewritten from the tables."""
+
+    def one(match: re.Match) -> str:
+        task, row, what, _ = match.groups()
+        return f"<!--q {task} {row} {what}-->{quote(benchmark, manifest, task, row, what)}<!---->"
+
+    return QUOTE.sub(one, text)
+
+
+def with_table(text: str, table: str, markers=README_MARKERS) -> str:
+    start, end = markers
     if start not in text or end not in text:
-        raise SystemExit(f"aggregate.py: error: {readme} lacks the markers {start} ... {end}")
+        raise SystemExit(f"aggregate: error: the README lacks the markers {start} ... {end}")
     head, rest = text.split(start, 1)
     _, tail = rest.split(end, 1)
-    readme.write_text(f"{head}{start}\n{readme_table(headline)}\n{end}{tail}")
+    return f"{head}{start}\n{table}\n{end}{tail}"
 
 
-def aggregate(eval_dir: Path, reference_name: str = "adaptive") -> dict:
-    """Each policy group's score and its paired score relative to ``reference_name`` on the same
-    episodes (over the training seeds for an agent, over the episodes for a baseline)."""
-    rows = list(csv.DictReader(open(eval_dir / "episodes.csv")))
-    reference = {int(r["seed"]): float(r["score"]) for r in rows if r["policy"] == reference_name}
-    groups: dict[str, dict] = defaultdict(
-        lambda: {"score": [], "relative": [], "chattering": [], "diverged": 0, "per_seed": defaultdict(list)}
-    )
-    for r in rows:
-        name, train_seed = group_name(r["policy"])
-        g = groups[name]
-        score = float(r["score"])
-        g["score"].append(score)
-        g["relative"].append(score / reference[int(r["seed"])] - 1.0)
-        g["chattering"].append(float(r["chattering"]))
-        g["diverged"] += int(float(r["diverged"]))
-        if train_seed is not None:
-            g["per_seed"][train_seed].append(score / reference[int(r["seed"])] - 1.0)
-    out = {}
-    for name, g in groups.items():
-        if g["per_seed"]:  # one sample per training seed
-            relative = np.array([np.mean(v) for v in g["per_seed"].values()])
-            per_seed_scores = np.array(g["score"]).reshape(len(relative), -1).mean(axis=1)
-        else:
-            relative, per_seed_scores = np.array(g["relative"]), np.array(g["score"])
-        out[name] = {
-            "score": interval(per_seed_scores),
-            "relative": interval(relative),
-            "samples": "training seeds" if g["per_seed"] else "episodes",
-            "chattering": float(np.mean(g["chattering"])),
-            "diverged": g["diverged"],
-            "episodes": len(g["score"]),
-            "per_seed_relative": {s: float(np.mean(v)) for s, v in sorted(g["per_seed"].items())},
-        }
+# ---------------------------------------------------------------- the figure
+
+
+def figure_data(benchmark: dict, manifest: Manifest) -> list[dict]:
+    """The headline rows' IQM intervals, per task: what ``benchmark.png`` draws."""
+    out = []
+    for label, cells in headline_rows(manifest):
+        for task, row in cells.items():
+            if row in benchmark[task]:
+                out.append(
+                    {"task": task, "label": label.strip("*"), "row": row, "iqm": benchmark[task][row]["iqm_normalized"]}
+                )
     return out
 
 
-def main(dirs: list[str]) -> None:
-    tables, everything = [], {}
-    for d in dirs:
-        eval_dir = Path(d)
-        summary = json.loads((eval_dir / "summary.json").read_text())
-        result = aggregate(eval_dir)
-        versus_pd = aggregate(eval_dir, "pd")
-        for name, entry in result.items():
-            entry["relative_to_pd"] = versus_pd[name]["relative"]
-        everything[summary["env"]] = result
-        names = [n for n in ORDER if n in result] + sorted(n for n in result if n not in ORDER)
-        lines = [
-            f"### `{summary['env']}`: {summary['episodes']} held-out episodes (seeds "
-            f"{summary['seeds'][0]}-{summary['seeds'][1]}) per policy and training seed",
-            "",
-            "| policy | score (mean ± 95% CI) | vs adaptive law (paired, ± 95% CI) | vs tuned PD (paired) | CI over "
-            "| per training seed (vs adaptive) | chattering [N/s] | diverged |",
-            "|---|---|---|---|---|---|---|---|",
-        ]
-        for n in names:
-            e = result[n]
-            rel = "reference" if n == "adaptive" else f"{100 * e['relative'][0]:+.1f}% ± {100 * e['relative'][1]:.1f}%"
-            pd_rel = e["relative_to_pd"]
-            rel_pd = "reference" if n == "pd" else f"{100 * pd_rel[0]:+.1f}% ± {100 * pd_rel[1]:.1f}%"
-            seeds = ", ".join(f"{100 * v:+.0f}%" for v in e["per_seed_relative"].values()) or "-"
-            lines.append(
-                f"| {n} | {e['score'][0]:.4g} ± {e['score'][1]:.2g} | {rel} | {rel_pd} | {e['samples']} | {seeds} | "
-                f"{e['chattering']:.3g} | "
-                f"{e['diverged']}/{e['episodes']} |"
-            )
-        tables.append("\n".join(lines))
-    (ROOT / "results/headline.md").write_text("\n\n".join(tables) + "\n")
-    (ROOT / "results/headline.json").write_text(json.dumps(everything, indent=1))
-    write_readme_table(json.loads((ROOT / "results/headline.json").read_text()))
-    print("\n\n".join(tables))
+def draw_figure(data: list[dict], manifest: Manifest, path: Path) -> None:
+    """rliable's interval plot: one bar per headline row and task, the IQM marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = list(dict.fromkeys(d["label"] for d in data))
+    tasks = list(manifest.tasks.values())
+    fig, axes = plt.subplots(1, len(tasks), figsize=(11, 0.45 * len(labels) + 1.2), sharey=True)
+    for ax, task in zip(np.atleast_1d(axes), tasks, strict=True):
+        for d in data:
+            if d["task"] != task:
+                continue
+            y = len(labels) - 1 - labels.index(d["label"])
+            point, low, high = d["iqm"]
+            ax.barh(y, high - low, left=low, height=0.6, color="tab:blue", alpha=0.6)
+            ax.plot([point, point], [y - 0.3, y + 0.3], color="black", lw=1.5)
+            ax.text(max(high, point) + 0.01, y, f"{point:.2f}", va="center", fontsize=7)
+        ax.axvline(1.0, color="gray", ls="--", lw=1)
+        ax.set_xlim(0.0, 1.05 * max(1.0, max(d["iqm"][2] for d in data)))
+        ax.set_title(f"{task}: {manifest.episodes} held-out episodes", fontsize=9)
+        ax.set_xlabel("IQM of cost / adaptive law's (lower is better), 95% CI")
+        ax.set_yticks(range(len(labels)), labels[::-1], fontsize=8)
+        ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------- main
+
+
+def render(benchmark: dict, manifest: Manifest) -> dict[Path, str]:
+    """Every generated text file, from the rows: ``{path: text}``."""
+    readme = ROOT / "README.md"
+    out = {
+        RESULTS / "benchmark.md": benchmark_md(benchmark, manifest),
+        RESULTS / "legacy.md": legacy_md(benchmark, manifest),
+    }
+    for page in PAGES_WITH_QUOTES:
+        text = with_quotes(page.read_text(), benchmark, manifest)
+        if page == readme:
+            text = with_table(text, readme_table(benchmark, manifest))
+        out[page] = text
+    return out
+
+
+def main() -> None:
+    manifest = load()
+    benchmark = aggregate(manifest)
+    BENCHMARK_JSON.write_text(json.dumps(benchmark, indent=1) + "\n")
+    benchmark = json.loads(BENCHMARK_JSON.read_text())  # what the tests re-render from
+    for path, text in render(benchmark, manifest).items():
+        path.write_text(text)
+    draw_figure(figure_data(benchmark, manifest), manifest, RESULTS / "benchmark.png")
+    print(
+        f"wrote {BENCHMARK_JSON.relative_to(ROOT)}, results/benchmark.md, results/legacy.md, results/benchmark.png, "
+        "README.md's headline table and the quoted numbers"
+    )
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    main()

@@ -1,7 +1,11 @@
 """The training curve of gradient-trained policies (``python -m agents.apg``): the cost per step
 of each window against wall-clock, smoothed over one episode's windows.
 
-    python results/apg_curve.py <out.png> <apg run dir> [...]
+    python -m results.apg_curve                            # results/curves/apg.png: the manifest's
+    python -m results.apg_curve <out.png> <apg run dir> [...]
+
+The first form draws every model of the families of ``results/experiments.yaml`` with
+``curves: apg``.
 """
 
 from __future__ import annotations
@@ -34,8 +38,23 @@ def main(out: str, runs: list[str]) -> None:
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out)
+    plt.close(fig)
     print(f"wrote {out}")
 
 
+def manifest_runs() -> list[str]:
+    """The APG model directories the manifest asks curves of, in its order."""
+    from results.manifest import load
+
+    return [
+        str(d) for e in load().experiments.values() if e.curves == "apg" for env in e.envs for d in e.model_dirs(env)
+    ]
+
+
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2:])
+    if len(sys.argv) > 1:
+        main(sys.argv[1], sys.argv[2:])
+    else:
+        from results.manifest import RESULTS
+
+        main(str(RESULTS / "curves" / "apg.png"), manifest_runs())

@@ -1,15 +1,17 @@
 """Learning curves: the periodic evaluation score of training runs against env steps.
 
-    python results/learning_curves.py OUT RUN_DIR [RUN_DIR ...] [--env RiserVessel3D-v1]
+    python -m results.learning_curves                         # the manifest's families
+    python -m results.learning_curves --out OUT RUN_DIR ...   # any train.py runs (the studies')
 
-Each run directory is a ``train.py`` run (its ``config.json`` and ``evaluations.json``: the
-score on the fixed validation seeds 10000+ every ``--eval-freq`` steps). Runs whose names end
-in ``_s<seed>`` are grouped over their seeds: the curve is the mean with a 95% Student-t
-interval, and the interquartile mean (IQM) with a 95% percentile-bootstrap interval over the
-seeds (Agarwal et al., NeurIPS 2021) where a group has four seeds or more. The x axis is env
-steps of the 0.1 s task (agent steps times ``action_repeat``). Horizontal lines: the
-baselines' scores on the same validation seeds (zero, adaptive, PD, LQG), computed here.
-Writes ``OUT.csv`` and ``OUT.png``.
+The first form writes ``results/curves/<env>_<id>.{csv,png}`` for each family of
+``results/experiments.yaml`` with ``curves: validation`` and each env it was trained on. Each run
+directory is a ``train.py`` run (its ``config.json`` and ``evaluations.json``: the score on the
+fixed validation seeds 10000+ every ``--eval-freq`` steps). Runs whose names end in
+``_s<seed>`` are grouped over their seeds: the curve is the mean with a 95% Student-t interval,
+and the interquartile mean (IQM) with its 95% bootstrap interval over the seeds (rliable,
+:mod:`agents.reporting`) where a group has four seeds or more. The x axis is env steps of the
+0.1 s task (agent steps times ``action_repeat``). Horizontal lines: the baselines' scores on the
+same validation seeds (zero, adaptive, PD, LQG), computed here. Writes ``OUT.csv`` and ``OUT.png``.
 """
 
 from __future__ import annotations
@@ -17,33 +19,16 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import re
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from agents.reporting import t_quantile_975
+from agents.reporting import iqm_interval, summarize
 
+#: The baselines drawn as horizontal lines.
 BASELINES = ("zero", "adaptive", "pd", "lqg")
-BOOTSTRAP = 2000
-
-
-def iqm(values: np.ndarray) -> float:
-    """Mean of the middle 50 % (the interquartile mean)."""
-    values = np.sort(np.asarray(values, dtype=float))
-    n = len(values)
-    low, high = int(math.floor(0.25 * n)), int(math.ceil(0.75 * n))
-    return float(values[low:high].mean())
-
-
-def bootstrap_interval(values: np.ndarray, statistic=iqm, seed: int = 0) -> tuple[float, float]:
-    """95 % percentile-bootstrap interval of ``statistic`` over the samples."""
-    rng = np.random.default_rng(seed)
-    values = np.asarray(values, dtype=float)
-    draws = [statistic(rng.choice(values, len(values))) for _ in range(BOOTSTRAP)]
-    return float(np.percentile(draws, 2.5)), float(np.percentile(draws, 97.5))
 
 
 def read_runs(run_dirs) -> dict[str, list[dict]]:
@@ -81,30 +66,42 @@ def baseline_scores(env_id: str, seed: int, episodes: int) -> dict[str, float]:
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", help="output path without extension")
-    parser.add_argument("runs", nargs="+", help="train.py run directories")
+    parser.add_argument("--out", help="output path without extension (with RUN_DIRs)")
+    parser.add_argument("runs", nargs="*", help="train.py run directories (default: the manifest's families)")
     args = parser.parse_args(argv)
-    groups = read_runs(args.runs)
+    if bool(args.out) != bool(args.runs):
+        parser.error("--out and RUN_DIRs go together")
+    if args.runs:
+        curves(args.out, args.runs)
+        return
+    from results.manifest import RESULTS, load
+
+    for experiment in load().experiments.values():
+        if experiment.curves == "validation":
+            for env_id in experiment.envs:
+                curves(RESULTS / "curves" / f"{env_id}_{experiment.id}", experiment.model_dirs(env_id))
+
+
+def curves(out, runs) -> None:
+    """Write ``out.csv`` and ``out.png`` from the run directories ``runs``."""
+    groups = read_runs(runs)
     first = next(iter(groups.values()))[0]
     lines = baseline_scores(first["env"], first["eval_seed"], first["eval_episodes"])
     rows = []
-    curves = {}
+    drawn = {}
     for group, runs in groups.items():
         steps = sorted(set.intersection(*(set(r["steps"].tolist()) for r in runs)))
         scores = np.array([[r["score"][list(r["steps"]).index(s)] for s in steps] for r in runs])  # (seeds, k)
-        mean = scores.mean(axis=0)
+        stats = [summarize(scores[:, k]) for k in range(len(steps))]
+        mean, half = np.array([st["mean"] for st in stats]), np.array([st["ci95"] for st in stats])
         n = len(runs)
-        half = np.full(len(steps), np.nan)
-        if n > 1:
-            half = t_quantile_975(n - 1) * scores.std(axis=0, ddof=1) / math.sqrt(n)
-        curves[group] = (np.array(steps), mean, half, n)
+        drawn[group] = (np.array(steps), mean, half, n)
         for k, s in enumerate(steps):
             row = {"run": group, "env_steps": s, "seeds": n, "mean": mean[k], "ci95": half[k]}
             if n >= 4:
-                row["iqm"] = iqm(scores[:, k])
-                row["iqm_low"], row["iqm_high"] = bootstrap_interval(scores[:, k])
+                row["iqm"], row["iqm_low"], row["iqm_high"] = iqm_interval(scores[:, k])
             rows.append(row)
-    out = Path(args.out)
+    out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fields = ["run", "env_steps", "seeds", "mean", "ci95", "iqm", "iqm_low", "iqm_high"]
     with open(out.with_suffix(".csv"), "w", newline="") as handle:
@@ -120,9 +117,9 @@ def main(argv=None) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    for group, (steps, mean, half, n) in curves.items():
+    for group, (steps, mean, half, n) in drawn.items():
         (line,) = ax.plot(steps, mean, marker=".", label=f"{group} ({n} seed{'s' if n > 1 else ''})")
-        if n > 1:
+        if n > 1 and np.all(np.isfinite(half)):
             # the log axis cannot show an interval that reaches below zero: cut at a tenth of the mean
             ax.fill_between(steps, np.maximum(mean - half, mean / 10), mean + half, color=line.get_color(), alpha=0.2)
     for name, value in lines.items():
@@ -135,6 +132,7 @@ def main(argv=None) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out.with_suffix(".png"), dpi=90)
+    plt.close(fig)
     print(f"wrote {out.with_suffix('.csv')}, {out.with_suffix('.png')}")
 
 

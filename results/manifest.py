@@ -1,0 +1,152 @@
+"""The results manifest, ``results/experiments.yaml``, read once into frozen dataclasses.
+
+Every committed model lives in ``results/models/<env>_<id>_s<seed>/``: ``<env>`` the task it was
+trained on, ``<id>`` its experiment family's key in the manifest. The evaluation, the tables and
+the learning curves find a model's family, label and status here, so a run's name is never
+parsed or relabelled anywhere else.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "results"
+MODELS = RESULTS / "models"
+MANIFEST = RESULTS / "experiments.yaml"
+STATUSES = ("current", "ablation", "legacy")
+CURVES = (None, "validation", "apg")
+
+_RUN_NAME = re.compile(r"^(?P<env>\w+-v\d+)_(?P<id>.+)_s(?P<seed>\d+)$")
+
+
+def task_name(env_id: str) -> str:
+    """The task of an env id without its version: ``RiserVessel3D-v0`` -> ``RiserVessel3D``."""
+    return env_id.rsplit("-v", 1)[0]
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One experiment family: its models on each env it was trained on, one per training seed."""
+
+    id: str
+    label: str
+    method: str
+    envs: dict[str, tuple[int, ...]]
+    status: dict[str, str]
+    train: dict[str, str]
+    curves: str | None = None
+    study: str | None = None
+
+    def run_name(self, env_id: str, seed: int) -> str:
+        return f"{env_id}_{self.id}_s{seed}"
+
+    def model_dirs(self, env_id: str) -> list[Path]:
+        """The model directories trained on ``env_id``, in seed order."""
+        return [MODELS / self.run_name(env_id, seed) for seed in self.envs[env_id]]
+
+    def env_for(self, task: str) -> str | None:
+        """The env id this family was trained on for the evaluated ``task`` id (any version)."""
+        return next((e for e in self.envs if task_name(e) == task_name(task)), None)
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """The evaluation protocol, the baselines and the experiment families, in table order."""
+
+    tasks: dict[str, str]
+    episodes: int
+    seed: int
+    reference: str
+    trace: tuple[str, ...]
+    baselines: dict[str, bool]
+    experiments: dict[str, Experiment] = field(default_factory=dict)
+
+    def alias(self, task: str) -> str:
+        """``nominal`` / ``random``: a task's short name (the quotes in the READMEs use it)."""
+        return next(a for a, t in self.tasks.items() if t == task)
+
+    def locate(self, run_name: str) -> tuple[Experiment, str, int]:
+        """The family, training env and seed of a model directory's name (``KeyError`` if the
+        name is no family's)."""
+        match = _RUN_NAME.match(run_name)
+        if not match or match["id"] not in self.experiments:
+            raise KeyError(f"{run_name!r} is no model of results/experiments.yaml")
+        experiment = self.experiments[match["id"]]
+        env_id, seed = match["env"], int(match["seed"])
+        if seed not in experiment.envs.get(env_id, ()):
+            raise KeyError(f"{run_name!r}: experiments.yaml lists no seed {seed} on {env_id} for {experiment.id}")
+        return experiment, env_id, seed
+
+    def model_dirs(self, task: str) -> list[str]:
+        """Every model evaluated on ``task`` (trained on any version of it), as ``evaluate.py``
+        takes them (paths from the repository root), sorted by name."""
+        dirs = []
+        for experiment in self.experiments.values():
+            env_id = experiment.env_for(task)
+            if env_id is not None:
+                dirs += experiment.model_dirs(env_id)
+        return [str(d.relative_to(ROOT)) for d in sorted(dirs, key=lambda d: d.name)]
+
+    def trace_policies(self, task: str) -> list[str]:
+        """``evaluate.py --trace``'s arguments on ``task``: baseline names and model directories."""
+        out = []
+        for name in self.trace:
+            if name in self.baselines:
+                out.append(name)
+                continue
+            stem, seed = name.rsplit("_s", 1)
+            env_id = self.experiments[stem].env_for(task)
+            if env_id is not None:
+                out.append(str((MODELS / f"{env_id}_{stem}_s{seed}").relative_to(ROOT)))
+        return out
+
+
+def _per_env(value, envs, what: str, key: str) -> dict[str, str]:
+    if isinstance(value, dict):
+        if set(value) != set(envs):
+            raise ValueError(f"experiments.yaml: {key}: {what} names {sorted(value)}, its envs are {sorted(envs)}")
+        return dict(value)
+    return {env: value for env in envs}
+
+
+def load(path: Path = MANIFEST) -> Manifest:
+    """Read and check the manifest (``ValueError`` naming the entry and the field)."""
+    import yaml
+
+    from baselines.registry import BASELINE_NAMES
+
+    data = yaml.safe_load(Path(path).read_text())
+    evaluation = data["evaluation"]
+    baselines = {name: bool(entry["headline"]) for name, entry in data["baselines"].items()}
+    if list(baselines) != list(BASELINE_NAMES):
+        raise ValueError(f"experiments.yaml: baselines must be the registry's, in order: {list(BASELINE_NAMES)}")
+    experiments = {}
+    for key, entry in data["experiments"].items():
+        envs = {env: tuple(int(s) for s in seeds) for env, seeds in entry["envs"].items()}
+        status = _per_env(entry["status"], envs, "status", key)
+        if not set(status.values()) <= set(STATUSES):
+            raise ValueError(f"experiments.yaml: {key}: status must be one of {STATUSES}, got {status}")
+        if entry.get("curves") not in CURVES:
+            raise ValueError(f"experiments.yaml: {key}: curves must be one of {CURVES}")
+        experiments[key] = Experiment(
+            id=key,
+            label=entry["label"],
+            method=entry["method"],
+            envs=envs,
+            status=status,
+            train=_per_env(entry["train"], envs, "train", key),
+            curves=entry.get("curves"),
+            study=entry.get("study"),
+        )
+    return Manifest(
+        tasks=dict(evaluation["tasks"]),
+        episodes=int(evaluation["episodes"]),
+        seed=int(evaluation["seed"]),
+        reference=evaluation["reference"],
+        trace=tuple(evaluation["trace"]),
+        baselines=baselines,
+        experiments=experiments,
+    )
