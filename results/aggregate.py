@@ -70,9 +70,10 @@ def _count(n: int) -> str:
     return str(n)
 
 
-def evaluate_rows(eval_dir: Path, manifest: Manifest) -> dict[str, dict]:
-    """``{row: entry}`` for one task from its ``episodes.csv``: each baseline and each experiment
-    family, paired with the reference (and the tuned PD) on the same episodes."""
+def evaluate_rows(eval_dir: Path, manifest: Manifest, models: Path = MODELS) -> dict[str, dict]:
+    """``{row: entry}`` for one task from its ``episodes.csv`` (``eval_dir`` is named after the
+    task): each baseline and each experiment family, paired with the reference (and the tuned PD)
+    on the same episodes; the families' budgets from their models under ``models``."""
     rows = list(csv.DictReader(open(eval_dir / "episodes.csv")))
     by_policy: dict[str, dict[int, dict]] = defaultdict(dict)
     for r in rows:
@@ -117,7 +118,7 @@ def evaluate_rows(eval_dir: Path, manifest: Manifest) -> dict[str, dict]:
         if trained:
             experiment = manifest.experiments[name]
             env_id = experiment.env_for(eval_dir.name)
-            budgets = {_budget(MODELS / experiment.run_name(env_id, s)) for s in entry["seeds"]}
+            budgets = {_budget(models / experiment.run_name(env_id, s)) for s in entry["seeds"]}
             entry.update(trained_on=env_id, status=experiment.status[env_id], budget=" / ".join(sorted(budgets)))
         out[name] = entry
     return out
