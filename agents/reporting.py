@@ -104,14 +104,13 @@ def iqm(scores) -> float:
 
 
 def iqm_interval(scores, reps: int = BOOTSTRAP_REPS, seed: int = 0) -> tuple[float, float, float]:
-    """``(iqm, low, high)``: the IQM of ``scores`` and its 95 % stratified-bootstrap interval.
+    """``(iqm, low, high)``: the IQM of ``scores`` and its 95 % stratified-bootstrap interval
+    (rliable's ``get_interval_estimates``, percentile method).
 
     Args:
-        scores: a ``(runs, tasks)`` matrix (here training seeds x held-out episodes), or a vector
-            of runs on one task. Runs are resampled within each task and the tasks are resampled
-            too (rliable's ``task_bootstrap``), so a baseline's one run still gets the spread over
-            its episodes, and the deterministic nominal task (identical episodes) only that of
-            its seeds.
+        scores: a vector of independent samples (the training seeds' mean scores of a trained
+            policy; the episodes of a deterministic baseline), or a ``(runs, tasks)`` matrix whose
+            runs are resampled within each task, as rliable does across games.
         reps: bootstrap replications.
         seed: the bootstrap's random state: the same scores give the same interval.
     """
@@ -133,7 +132,6 @@ def iqm_interval(scores, reps: int = BOOTSTRAP_REPS, seed: int = 0) -> tuple[flo
                 {"x": scores},
                 lambda x: np.array([metrics.aggregate_iqm(x)]),
                 reps=reps,
-                task_bootstrap=True,
                 random_state=np.random.RandomState(seed),
             )
     finally:

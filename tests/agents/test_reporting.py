@@ -46,9 +46,8 @@ def test_iqm_interval_is_a_reproducible_stratified_bootstrap():
     state = np.random.get_state()[1].copy()  # noqa: NPY002
     assert iqm_interval(values, reps=500) == (point, low, high)  # seeded
     np.testing.assert_array_equal(np.random.get_state()[1], state)  # noqa: NPY002 (left as it was)
-    # one run over identical episodes (the deterministic nominal task's baselines): no spread
-    assert iqm_interval(np.full((1, 20), 235.9), reps=200)[1:] == pytest.approx((235.9, 235.9))
-    # several runs on identical episodes: the spread is the runs'
-    runs = np.repeat([[1.0], [2.0], [3.0], [4.0], [5.0]], 20, axis=1)
-    _, low, high = iqm_interval(runs, reps=500)
-    assert 1.0 <= low < 3.0 < high <= 5.0
+    # identical samples (the deterministic nominal task's baselines): no spread
+    assert iqm_interval(np.full(20, 235.9), reps=200)[1:] == pytest.approx((235.9, 235.9))
+    # a (runs, tasks) matrix: the IQM over all values, the interval within the values' range
+    point, low, high = iqm_interval(np.array([[1.0, 5.0], [5.0, 1.0], [3.0, 3.0], [2.0, 4.0]]), reps=500)
+    assert point == pytest.approx(3.0) and 1.0 <= low < point < high <= 5.0
