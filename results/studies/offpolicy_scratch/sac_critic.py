@@ -5,7 +5,7 @@ critics) with the discounted return that actually followed (same gamma, same nor
 scale). Q far above the realised return is over-estimation: the actor climbs it into actions
 that crash.
 
-    python results/diagnostics/sac_critic.py runs/sac_probe/<run> [--episodes 8]
+    python results/studies/offpolicy_scratch/sac_critic.py runs/sac_probe/<run> [--episodes 8]
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@ termination) over seeded episodes, for baselines or trained runs. With ``--ramp`
 with ``--action-repeat k`` and its action held is evaluated with its actions ramped in over the
 k periods instead (``ActionRepeatPolicy(ramp=True)``), the same decisions otherwise.
 
-    python results/diagnostics/cost_parts.py <env id> <first seed> <episodes> [--ramp] <policy> ...
+    python results/studies/decision_interval/cost_parts.py <env id> <first seed> <episodes> [--ramp] <policy> ...
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 
 from agents.factory import ActionRepeatPolicy, load_policy  # noqa: E402
 from riser_gym.envs.task import COST_KEYS  # noqa: E402

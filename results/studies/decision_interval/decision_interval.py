@@ -1,9 +1,10 @@
 """How much the decision interval costs: the tuned PD and the adaptive law with each action held
 for k control periods (``agents.factory.ActionRepeatPolicy``, as an agent trained with
 ``--action-repeat k`` acts), or ramped in over them (``--action-ramp``), and the PPO runs of the
-decision-interval study, on the held-out seeds 20000-20019. Writes ``results/diagnostics/decision_interval.md``.
+decision-interval study, on the held-out seeds 20000-20019.
+Writes ``results/studies/decision_interval/tuned_pd_held.md``.
 
-    python results/decision_interval.py [run_dir ...]
+    python results/studies/decision_interval/decision_interval.py [run_dir ...]
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT))
 
 from agents.evaluation import run_episodes  # noqa: E402
@@ -49,10 +50,10 @@ def main(runs: list[str]) -> None:
         cells = [f"{np.mean(metrics['score']):.1f}" if t == env_id else "-" for t in TASKS]
         lines.append(f"| {name} | {0.1 * repeat:.1f} s | " + " | ".join(cells) + " |")
     table = "\n".join(lines)
-    out = ROOT / "results" / "diagnostics" / "decision_interval.md"
+    out = ROOT / "results" / "studies" / "decision_interval" / "tuned_pd_held.md"
     out.write_text(
         f"Mean score over {EPISODES} held-out episodes (seeds {SEED}-{SEED + EPISODES - 1}); "
-        f"`python results/decision_interval.py {' '.join(runs)}`.\n\n{table}\n"
+        f"`python results/studies/decision_interval/decision_interval.py {' '.join(runs)}`.\n\n{table}\n"
     )
     print(table)
 

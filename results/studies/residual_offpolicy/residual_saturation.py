@@ -2,7 +2,7 @@
 units of ``alpha`` times the force limits, per axis p, q, r), the share of steps with |c| > 0.9
 (at its bounds) and the mean |c_k - c_{k-1}|, over seeded episodes of a task.
 
-    python results/diagnostics/residual_saturation.py <env id> <first seed> <episodes> <run or model> ...
+    python results/studies/residual_offpolicy/residual_saturation.py <env id> <first seed> <episodes> <run or model> ...
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 
 import riser_gym  # noqa: E402, F401  (registers the tasks)
 from agents.factory import load_policy, model_files, read_run_config  # noqa: E402

@@ -2,7 +2,7 @@
 act uniformly at random in the action space, whatever the policy. Scores 8 nominal-task episodes
 under uniform random actions, at 0.1 s and at 1 s decisions (zero control scores 236).
 
-    python results/diagnostics/warmup_cost.py
+    python results/studies/offpolicy_scratch/warmup_cost.py
 """
 
 from __future__ import annotations
