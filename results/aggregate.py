@@ -348,7 +348,7 @@ def legacy_md(benchmark: dict, manifest: Manifest) -> str:
 
 # ---------------------------------------------------------------- quotes in the prose
 
-QUOTE_FIELDS = ("score", "score_ci", "vs_adaptive", "vs_pd", "diverged", "seeds")
+QUOTE_FIELDS = ("score", "score_ci", "vs_adaptive", "vs_pd", "diverged", "seeds", "chattering")
 
 
 def quote(benchmark: dict, manifest: Manifest, task: str, row: str, what: str) -> str:
@@ -366,6 +366,9 @@ def quote(benchmark: dict, manifest: Manifest, task: str, row: str, what: str) -
         return f"{entry['diverged']}/{entry['episodes']}"
     if what == "seeds":
         return _seed_count(entry)
+    if what == "chattering":  # N/s, two digits: 1.1e5
+        mantissa, exponent = f"{entry['chattering']:.1e}".split("e")
+        return f"{mantissa}e{int(exponent)}"
     raise ValueError(f"quote field must be one of {QUOTE_FIELDS}, got {what!r}")
 
 
