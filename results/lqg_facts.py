@@ -1,4 +1,4 @@
-"""The LQG figures quoted in docs/baselines.md and results/README.md, recomputed.
+"""The LQG figures quoted in docs/baselines.md and results/studies/lqg_ceiling.md, recomputed.
 
     python results/lqg_facts.py
 
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.reporting import t_quantile_975
+from agents.reporting import interval
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -65,10 +65,9 @@ def main() -> None:
     scores = held_out_scores()
     seeds = sorted(scores["zero"])
     lqg, pd = np.array([scores["lqg"][s] for s in seeds]), np.array([scores["pd"][s] for s in seeds])
-    relative = lqg / pd - 1.0
-    half = t_quantile_975(len(seeds) - 1) * relative.std(ddof=1) / np.sqrt(len(seeds))
+    mean, half = interval(lqg / pd - 1.0)
     print(
-        f"random task, held-out seeds {seeds[0]}-{seeds[-1]}: LQG vs PD {100 * relative.mean():+.1f}% "
+        f"random task, held-out seeds {seeds[0]}-{seeds[-1]}: LQG vs PD {100 * mean:+.1f}% "
         f"± {100 * half:.1f}% (paired), better on {(lqg < pd).sum()} of {len(seeds)}"
     )
     zero = np.array([scores["zero"][s] for s in seeds])

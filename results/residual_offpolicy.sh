@@ -2,7 +2,7 @@
 # Residual SAC or TD3 on a base law (default: the paper's adaptive law) with the residual recipe of
 # agents/hyperparams/<algo>.yml (the residual ids' entries, read by train.py --recipe): the
 # residual is 10 % of the force limits (at 20 % both made the law worse from their first
-# evaluations: results/README.md, "Residual SAC and TD3"); TD3 observes its previous action and
+# evaluations: results/studies/residual_offpolicy.md); TD3 observes its previous action and
 # updates its actor every 8 critic updates (else its actor runs to the residual's bounds);
 # agents/config.py's other defaults, 16 envs, 300k env steps (no action repeat: the base law acts
 # every 0.1 s period), a validation score every 20k. Resumable: a run directory that exists is

@@ -2,8 +2,8 @@
 # SAC or TD3 from scratch with the recipes of agents/hyperparams/<algo>.yml (train.py --recipe).
 # SAC's: 1 s decisions (action repeat 10), reward normalisation while training, quiet gSDE
 # exploration, no uniform-random warm-up, the entropy coefficient starting at 0.01, the previous
-# action observed, the force bounded to 15 % of the limits (results/README.md, "SAC and TD3 from
-# scratch"). TD3's: its own settings with SAC's force bound.
+# action observed, the force bounded to 15 % of the limits (results/studies/offpolicy_scratch.md,
+# "The force bound"). TD3's: its own settings with SAC's force bound.
 # 8 envs; STEPS decisions per run (default: the recipe's 100000 = 1M env steps; 4-6 min per run on
 # this machine), a validation score every 5000 decisions. Resumable: a run directory that exists
 # is continued to its own budget. (The runs before the bound, models/*_sac_scratch_unbounded_s*,

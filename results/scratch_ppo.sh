@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # PPO from scratch with the recipe that stopped the divergence (agents/hyperparams/ppo.yml, read by
-# train.py --recipe; results/README.md, "Why agents trained from scratch diverged"): reward
+# train.py --recipe; results/studies/ppo_divergence.md): reward
 # normalisation while training, tanh-squashed actions,
 # 1 s decisions (action repeat 10), zero-initialised action head (the untrained agent is zero
 # control), quiet gSDE exploration (log std -3) resampled every 4 decisions. 64 envs;
