@@ -223,3 +223,29 @@ def test_every_family_with_curves_has_them(manifest):
         if experiment.curves == "validation":
             for env_id in experiment.envs:
                 assert (RESULTS / "curves" / f"{env_id}_{experiment.id}.png").exists(), (env_id, experiment.id)
+
+
+def test_each_apg_familys_command_is_what_its_models_record(manifest):
+    """The manifest's APG commands against the settings each model saved (``apg.json``)."""
+    import shlex
+
+    flags = {"--iterations": "iterations", "--window": "window", "--residual-alpha": "residual_alpha"}
+    flags |= {"--rate-penalty": "rate_penalty", "--base": "base"}
+    defaults = {"window": 50, "rate_penalty": 1.0, "base": "adaptive"}
+    checked = 0
+    for experiment in manifest.experiments.values():
+        for env_id, seeds in experiment.envs.items():
+            command = experiment.train[env_id]
+            if "agents.apg" not in command:
+                continue
+            for seed in seeds:
+                words = shlex.split(command.format(env=env_id, seed=seed))
+                pairs = zip(words, words[1:], strict=False)
+                given = {flags[w]: type(defaults.get(flags[w], 0.0))(v) for w, v in pairs if w in flags}
+                saved = json.loads((MODELS / experiment.run_name(env_id, seed) / "apg.json").read_text())
+                for key in flags.values():
+                    expected = saved.get(key, defaults.get(key))
+                    assert given.get(key, defaults.get(key)) == expected, (experiment.id, seed, key)
+                assert saved["seed"] == seed and saved["env"] == env_id
+                checked += 1
+    assert checked == 21
