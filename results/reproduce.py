@@ -1,5 +1,6 @@
 """Rebuild every table and plot of the benchmark from the committed models, driven by
-``results/experiments.yaml``: deterministic, the same numbers to the last digit.
+``results/experiments.yaml``: deterministic on one machine (on another CPU the 8th significant
+digit of an episode's metrics can differ; the tables print 4).
 
     python -m results.reproduce                 # evaluate, then tables, README, curves (~12 min on 2 cores)
     python -m results.reproduce --no-evaluate   # tables and README from the committed episodes.csv (seconds)
