@@ -174,7 +174,10 @@ def stale(name: str) -> str | None:
 
 
 def block(name: str) -> str:
-    """The Markdown a page shows for recording ``name``."""
+    """The Markdown a page shows for recording ``name`` (a line saying how to make it while it is
+    missing; ``--check`` fails on a missing recording all the same)."""
+    if not (DIRECTORY / f"{name}.json").is_file():
+        return f"(Not recorded yet: `python docs/generate.py --record {name}`.)"
     recorded = load(name)
     return (
         f"Recorded {recorded['recorded']} ({recorded['machine']}; {recorded['seconds']} s in all) by "

@@ -16,7 +16,10 @@ __all__ = ["EXTRAS", "MissingExtra", "missing_modules", "require"]
 
 #: The top-level modules each extra installs (the import names of its distributions).
 EXTRAS: dict[str, tuple[str, ...]] = {
-    "rl": ("stable_baselines3", "sb3_contrib", "torch", "tensorboard", "tqdm", "rich", "matplotlib", "yaml"),
+    "rl": (
+        *("stable_baselines3", "sb3_contrib", "torch", "tensorboard", "tqdm", "rich", "matplotlib", "yaml"),
+        *("rliable", "pandas"),
+    ),
     "render": ("matplotlib",),
     "distributed": ("ray", "yaml"),
     "clients": ("torchrl", "rl_zoo3"),

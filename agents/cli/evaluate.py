@@ -20,7 +20,8 @@ import sys
 import time
 from pathlib import Path
 
-REFERENCE = "adaptive"
+from baselines.registry import BASELINE_NAMES, REFERENCE  # the standard library only: --help stays light
+
 #: What evaluate.py scores when no policy is given.
 DEFAULT_POLICIES = ("zero", "pd", "sgn", "adaptive")
 
@@ -38,7 +39,7 @@ def parse_args(argv=None) -> argparse.Namespace:
         "--policies",
         nargs="+",
         default=None,
-        help="baseline names (zero, pd, sgn, adaptive, adaptive_pd, lqg, adaptive_kf, sgn_kf, pd_kf), "
+        help=f"baseline names ({', '.join(BASELINE_NAMES)}), "
         "train.py run directories and/or SB3 model zips in them (e.g. runs/x/final_model.zip); "
         f"default, with no positional policy either: {' '.join(DEFAULT_POLICIES)}",
     )

@@ -6,14 +6,14 @@
 # Every hyperparameter is given (rl-zoo3 fills the rest from SB3's defaults, which differ from
 # agents/config.py's). n_timesteps counts agent steps: with ActionRepeat 10, 200000 decisions of
 # 1 s are 2M env steps of 0.1 s. How each setting was found, and what else was tried:
-# results/README.md ("Why agents trained from scratch diverged", "Decision interval").
+# results/studies/ppo_divergence.md and results/studies/decision_interval.md.
 # Not expressible here: train.py --recipe also zeroes the action head (the untrained agent is zero
 # control, or the base law); under rl-zoo3, SB3's orthogonal init (gain 0.01) of PPO's head is
 # close to it.
 
 # From scratch, nominal plant. 1 s decisions, each ramped in linearly from the previous one over
 # its 10 periods (ramp: a held step pays its whole change in one period's rate cost; measured in
-# results/README.md, "The held step"). Held-out results: results/headline.md, "ppo scratch".
+# results/studies/decision_interval.md, "The held step"). Held-out results: results/benchmark.md, ppo_scratch.
 RiserVessel3D-v1: &scratch
   n_envs: 64
   n_timesteps: 200000
@@ -47,7 +47,7 @@ RiserVessel3DRandom-v1: &random
 # decides every 0.1 s, so 0.99 sees about 10 s ahead, against modes of 36 s and 139 s), 2M env
 # steps: -30.3% +- 6.7% vs the law (5 seeds, held-out), chattering 1.9e5 against the law's 1.1e5.
 # With gamma 0.99 it reached -11.9% +- 6.3% vs the law at 1M (3 seeds) and -14.0% +- 4.7%
-# at 2M (5 seeds); results/README.md, "Residual on the adaptive law".
+# at 2M (5 seeds); results/studies/residual_ppo.md.
 RiserVessel3DResidual-v1:
   <<: *scratch
   n_timesteps: 2000000

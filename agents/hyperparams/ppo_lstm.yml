@@ -4,7 +4,7 @@
 # The agent sees the top end only (boundary sensing: a partially observed task); an LSTM before
 # the actor's and the critic's MLPs gives it a memory of its own, where PPO's recipe has none.
 # Each entry is PPO's recipe for that id (ppo.yml) with the LSTM added; what it scores:
-# results/README.md, "A recurrent policy".
+# results/studies/ppo_search.md, "Partial observation".
 
 RiserVessel3D-v1: &scratch
   n_envs: 64

@@ -1,7 +1,7 @@
 # SAC training recipes for riser-gym in rl-baselines3-zoo's format (see ppo.yml for how to run
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
 # n_timesteps counts agent steps: 100000 decisions of 1 s are 1M env steps. How the from-scratch
-# recipe was found (each of its changes measured): results/README.md, "SAC and TD3 from scratch".
+# recipe was found (each of its changes measured): results/studies/offpolicy_scratch.md.
 # The residual entries are agents/config.py's defaults with a 10 % residual and 16 envs (results/README.md,
 # "Residual SAC and TD3"): residual SAC changes the adaptive law little.
 
@@ -14,7 +14,7 @@
 # within 0.2-0.3 of them, and without the bound SAC's early critic-driven actions at the bounds
 # crashed the riser on the random task; 0.15 was chosen against 0.1 and 0.25 on validation seeds).
 # The 1 s decisions are held, not ramped as PPO's: trained ramped, SAC crashed in its first
-# evaluations on both tasks (results/README.md).
+# evaluations on both tasks (results/studies/offpolicy_scratch.md).
 RiserVessel3D-v1: &scratch
   n_envs: 8
   n_timesteps: 100000
@@ -50,7 +50,7 @@ RiserVessel3DRandom-v1:
 # recipe's quiet gSDE, entropy 0.01, no warm-up and reward normalisation: 256-561), 0.1 reached
 # 101.8, 0.05 stayed at the law (106.8-112.7); at 0.1 the previous action observed (TD3's fix)
 # made it drift away late (98-210). Held-out, 3 seeds: -11.5% +- 25.5% vs the law nominal, -7.1% +-
-# 13.6% random; on the tuned PD (base: pd) +1.1% / +11.2% vs PD (results/README.md).
+# 13.6% random; on the tuned PD (base: pd) +1.1% / +11.2% vs PD (results/studies/residual_offpolicy.md).
 RiserVessel3DResidual-v1: &residual
   n_envs: 16
   n_timesteps: 300000

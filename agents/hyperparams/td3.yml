@@ -2,7 +2,7 @@
 # them with rl-zoo3 or train.py --recipe). Every hyperparameter is given.
 # From scratch: 1 s decisions, reward normalisation, Gaussian exploration std 0.05, and the
 # force bounded to 15 % of the limits (ActionScale 0.15, SAC's bound): without the bound TD3
-# crashed from its first evaluation (results/README.md, "SAC and TD3 from scratch"). SAC's other
+# crashed from its first evaluation (results/studies/offpolicy_scratch.md). SAC's other
 # fixes (no warm-up, the previous action observed, learning rate 3e-4) made TD3 worse with the
 # bound (validation 94.8 against 48.2, seed 0). 100000 decisions of 1 s are 1M env steps.
 RiserVessel3D-v1: &scratch
@@ -36,13 +36,13 @@ RiserVessel3DRandom-v1:
 # Residual on the adaptive law: alpha 0.1, the previous action observed (the rate cost depends
 # on it), the actor updated every 8 critic updates (policy_delay 8), agents/config.py's other TD3
 # defaults, 16 envs, 300k env steps. Measured on the random task (seed 0, 100k env steps,
-# validation seeds 10000-10003, law 111.5; results/diagnostics/residual_offpolicy/): with the
+# validation seeds 10000-10003, law 111.5; results/studies/residual_offpolicy/probes/): with the
 # defaults the deterministic actor runs to its bounds (at alpha 0.05, |c| > 0.9 on 50-86 % of the
 # steps per axis), a near-constant push that makes the law worse (alpha 0.2: 393-659; 0.1:
 # 187-230; 0.05: 178-200; at 0.1, lr 1e-4: 189-515, exploration std 0.5: 154-233); with the
 # previous action observed: 117-157 (still at the bounds); with policy_delay 8 too: 88.5-131,
 # 92.9 at 100k, and no step at the bounds. Held-out, 3 seeds: -28.0% +- 15.7% vs the law nominal,
-# +15.3% +- 57.8% random; on the tuned PD (base: pd) +1.2% / +27.3% vs PD (results/README.md).
+# +15.3% +- 57.8% random; on the tuned PD (base: pd) +1.2% / +27.3% vs PD (results/studies/residual_offpolicy.md).
 RiserVessel3DResidual-v1: &residual
   n_envs: 16
   n_timesteps: 300000

@@ -124,7 +124,7 @@ class TaskConfig:
             which is the backward difference over the window. The sensors' side of an agent that
             decides every ``k`` periods (``action_repeat = k``): a boxcar filter before its
             sampling, without which the transverse top slopes' 0.8-1.2 Hz oscillations on the
-            random task reach a 1 s agent aliased to slow phantom signals (results/README.md).
+            random task reach a 1 s agent aliased to slow phantom signals (results/studies/decision_interval.md).
             Fewer periods where an episode has not run that long. The score is unchanged.
         vessel_disturbance: ``"paper"`` or ``"none"``; the centre of the random draw.
         distributed_load: ``"current"`` or ``"none"``; the centre of the random draw.

@@ -59,21 +59,22 @@ def rollout(model, venv, gamma: float, episodes: int):
 
 def main() -> None:
     from agents.checkpoints import find_checkpoints, verify
-    from agents.cli.train import _restore, build
+    from agents.engine import build, restore
+    from agents.run import RunConfig
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run")
     parser.add_argument("--episodes", type=int, default=8)
     args = parser.parse_args()
     run = Path(args.run)
-    config = json.loads((run / "config.json").read_text())
-    gamma = config["hyperparameters"]["gamma"]
+    config = RunConfig.load(run).replace(out=str(run))
+    gamma = config.gamma
     rows = []
     for checkpoint in sorted(find_checkpoints(run / "checkpoints"), key=lambda c: c.steps):
         if verify(checkpoint) is not None:
             continue
-        venv, _ = build({**config, "out": str(run)})
-        model, _ = _restore(config, run, checkpoint, venv)  # as train.py --resume restores it
+        venv, _ = build(config, fresh_model=False)
+        model, _ = restore(config, run, checkpoint, venv)  # as train.py --resume restores it
         q, g, scores, crashed = rollout(model, venv, gamma, args.episodes)
         rows.append(
             {
