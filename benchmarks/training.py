@@ -116,10 +116,13 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None, bas
     warm_up = n_envs * hp.get("n_steps", 256) if on_policy else 2000
     model.learn(total_timesteps=warm_up)  # compile, allocate
     venv.seconds = 0.0
-    agent_steps = max(1, steps // repeat)
+    done_before = model.num_timesteps
     start = time.perf_counter()
-    model.learn(total_timesteps=agent_steps, reset_num_timesteps=False)
+    model.learn(total_timesteps=max(1, steps // repeat), reset_num_timesteps=False)
     wall = time.perf_counter() - start
+    # the agent steps SB3 actually took: an on-policy learner always collects whole rollouts
+    # (n_envs x n_steps), which can be many more than asked for
+    agent_steps = model.num_timesteps - done_before
     return {"steps_per_s": agent_steps * repeat / wall, "env_share": venv.seconds / wall, "wall_s": wall}
 
 
