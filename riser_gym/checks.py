@@ -27,16 +27,21 @@ def check_integer(name: str, value, minimum: int | None = None, maximum: int | N
     if ok and maximum is not None:
         ok = value <= maximum
     if not ok:
-        if minimum is not None and maximum is not None:
-            allowed = f"an integer in [{minimum}, {maximum}]"
-        elif minimum is not None:
-            allowed = f"an integer >= {minimum}"
-        elif maximum is not None:
-            allowed = f"an integer <= {maximum}"
-        else:
-            allowed = "an integer"
+        allowed = _range("an integer", minimum, maximum, str)
         raise ValueError(f"{name} must be {allowed}, got {_short(value)}")
     return int(value)
+
+
+def _range(kind: str, low, high, show, low_open: bool = False, high_open: bool = False) -> str:
+    """What a check allows, for its message: ``kind`` and the range ``[low, high]`` (either end may
+    be absent; ``low_open`` / ``high_open`` exclude it), each end written by ``show``."""
+    if low is not None and high is not None:
+        return f"{kind} in {'(' if low_open else '['}{show(low)}, {show(high)}{')' if high_open else ']'}"
+    if low is not None:
+        return f"{kind} {'>' if low_open else '>='} {show(low)}"
+    if high is not None:
+        return f"{kind} {'<' if high_open else '<='} {show(high)}"
+    return kind
 
 
 def _short(value) -> str:
@@ -62,13 +67,6 @@ def check_number(
     if ok and high is not None:
         ok = value < high if high_open else value <= high
     if not ok:
-        if low is not None and high is not None:
-            allowed = f"a finite number in {'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
-        elif low is not None:
-            allowed = f"a finite number {'>' if low_open else '>='} {low:g}"
-        elif high is not None:
-            allowed = f"a finite number {'<' if high_open else '<='} {high:g}"
-        else:
-            allowed = "a finite number"
+        allowed = _range("a finite number", low, high, "{:g}".format, low_open, high_open)
         raise ValueError(f"{name} must be {allowed}, got {_short(value)}")
     return float(value)
