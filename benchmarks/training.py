@@ -2,8 +2,8 @@
 
     python benchmarks/training.py [--steps 65536] [--n-envs 8 64] [--algos ppo sac] [--recipe]
 
-For each algorithm and batch size, trains an SB3 model (the project's defaults,
-``agents.config``; with ``--recipe``, each algorithm's from-scratch recipe of
+For each algorithm and batch size, trains an SB3 model (SB3's own hyperparameters, as
+``train.py --no-recipe``; with ``--recipe``, each algorithm's from-scratch recipe of
 ``agents/hyperparams/<algo>.yml`` instead, its own n_envs, normalisation and wrappers, so that
 an agent step of ``action_repeat = k`` counts ``k`` env steps) on ``RiserVessel3D-v1`` for
 ``--steps`` env steps (after a short warm-up
@@ -30,7 +30,7 @@ import numpy as np
 import torch
 from stable_baselines3.common.vec_env import VecEnvWrapper
 
-from agents.config import ALGORITHMS, OFF_POLICY, default_hyperparameters
+from agents.config import ALGORITHMS, OFF_POLICY
 from agents.factory import make_model, make_vec_env
 
 ENV = "RiserVessel3D-v1"
@@ -94,7 +94,7 @@ def training(algo: str, n_envs: int, steps: int, recipe: dict | None = None, bas
     repeat, zero_init = 1, False
     if recipe is None:
         venv = TimedVecEnv(make_vec_env(ENV, n_envs))
-        hp = default_hyperparameters(algo, ENV)
+        hp = {}  # SB3's defaults
     else:
         hp = dict(recipe["hyperparameters"])
         repeat, zero_init = recipe.get("action_repeat", 1), recipe.get("zero_init", True)
