@@ -18,6 +18,7 @@ import pytest
 from agents import checkpoints, rundir
 from agents.checkpoints import newest_complete, run_lock, verify, write_checkpoint
 from agents.cli import train
+from tests.limits import HANG_GUARD_S
 
 ROOT = Path(__file__).resolve().parents[2]
 ENV = dict(os.environ, OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", NUMBA_NUM_THREADS="1", PYTHONPATH=str(ROOT))
@@ -66,6 +67,10 @@ _RACER = textwrap.dedent(
     import os, sys, time
     from agents.checkpoints import RunLocked, run_lock
     run_dir, inside, log, seconds = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+    # a start line: both racers race for the same seconds, however long each took to import
+    open(os.path.join(os.path.dirname(log), f"ready-{os.getpid()}"), "w").close()
+    while len([n for n in os.listdir(os.path.dirname(log)) if n.startswith("ready-")]) < 2:
+        time.sleep(0.001)
     held = overlaps = 0
     end = time.monotonic() + seconds
     while time.monotonic() < end:
@@ -96,7 +101,7 @@ def test_1_two_processes_racing_for_the_lock_never_hold_it_together(tmp_path):
         )
         for _ in range(2)
     ]
-    assert [racer.wait(timeout=120) for racer in racers] == [0, 0]
+    assert [racer.wait(timeout=HANG_GUARD_S) for racer in racers] == [0, 0]
     counts = [tuple(map(int, line.split())) for line in (tmp_path / "log").read_text().splitlines()]
     assert len(counts) == 2
     assert all(held > 0 for held, _ in counts)  # both took the lock, many times
@@ -113,7 +118,7 @@ def test_1_a_half_written_lock_of_a_live_holder_is_not_taken_over(tmp_path):
             "-c",
             "import sys, time\nfrom agents.checkpoints import run_lock\n"
             "with run_lock(sys.argv[1]):\n    open(sys.argv[1] + '/.lock', 'w').close()\n"
-            "    print('held', flush=True)\n    time.sleep(30)",
+            "    print('held', flush=True)\n    time.sleep(3600)",  # killed below, once the test is done
             str(tmp_path),
         ],
         cwd=ROOT,
