@@ -13,7 +13,8 @@ J_LQG)`` (0 = zero control, 1 = LQG designed on the nominal linear model), with 
 means over the same episodes. A baseline's runs are its episodes; a trained method's runs are its
 training seeds (each seed's mean over the episodes). Aggregates over tasks: the interquartile mean
 with a 95 % stratified-bootstrap interval, performance profiles, and the probability of
-improvement over LQG (Agarwal et al. 2021, computed by rliable). The base random task
+improvement over LQG (Agarwal et al. 2021, computed by rliable; the probability of improvement
+with :func:`probability_of_improvement`, rliable's statistic vectorised). The base random task
 ``RiserVessel3DRandom-v1`` is scored beside the suite, as every design's nominal score.
 
 The transfer table scores the same held-out seeds under the training split's conditions, so its
@@ -220,6 +221,18 @@ def transfer() -> dict:
     return out
 
 
+def probability_of_improvement(scores_x: np.ndarray, scores_y: np.ndarray) -> float:
+    """``P(X > Y)`` averaged over tasks, ties counting one half, of two ``(runs, tasks)``
+    matrices: rliable's ``metrics.probability_of_improvement`` (the Mann-Whitney U count over the
+    ``n x m`` pairs of each task), without its ``scipy.stats.mannwhitneyu`` call per task and
+    bootstrap replicate, whose argument checking took 90 % of :func:`build`. Tested equal to
+    rliable's (tests/project/test_suite_results.py); rliable still does the bootstrap."""
+    x = np.asarray(scores_x, dtype=float)[:, None, :]  # (n, 1, tasks)
+    y = np.asarray(scores_y, dtype=float)[None, :, :]  # (1, m, tasks)
+    wins = np.count_nonzero(x > y, axis=(0, 1)) + 0.5 * np.count_nonzero(x == y, axis=(0, 1))
+    return float(np.mean(wins / (x.shape[0] * y.shape[1])))
+
+
 def build(tasks=None) -> dict:
     """The suite's numbers from the committed CSVs: per task the costs and normalised scores of
     every method, and the rliable aggregates over the suite and over its hard level."""
@@ -261,7 +274,7 @@ def build(tasks=None) -> dict:
             scores, lambda x: np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)])
         )
         pairs = {m: [scores[m], scores["lqg"]] for m in present if m != "lqg"}
-        poi_points, poi_bounds = bootstrap_intervals(pairs, metrics.probability_of_improvement) if pairs else ({}, {})
+        poi_points, poi_bounds = bootstrap_intervals(pairs, probability_of_improvement) if pairs else ({}, {})
         aggregates[label] = {
             m: {
                 "iqm": [float(points[m][0]), float(bounds[m][0, 0]), float(bounds[m][1, 0])],

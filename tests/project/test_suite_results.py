@@ -133,3 +133,18 @@ def test_transfer_pairs_each_method_across_the_splits_on_the_same_seeds(tmp_path
     np.testing.assert_allclose(result["T-v1"]["agent"], [25.0 + spread, 50.0 + spread])
     with pytest.raises(ValueError, match="split must be one of"):
         suite.task_kwargs("T-v1", "validation")
+
+
+def test_probability_of_improvement_is_rliables():
+    from rliable import metrics
+
+    rng = np.random.default_rng(3)
+    x, y = rng.normal(1.0, 1.0, (20, 4)), rng.normal(0.0, 1.0, (3, 4))
+    y[0, 1] = x[5, 1]  # a tie counts one half
+    ties = np.round(rng.normal(0.0, 1.0, (6, 2)), 0)  # many ties
+    cases = [(x, y), (y, x), (x, x), (ties, ties[::-1]), (ties, np.zeros((4, 2)))]
+    for a, b in cases:
+        assert suite.probability_of_improvement(a, b) == pytest.approx(
+            metrics.probability_of_improvement(a, b), abs=1e-12
+        )
+    assert suite.probability_of_improvement(np.ones((3, 1)), np.zeros((2, 1))) == 1.0
