@@ -35,12 +35,20 @@ def _hold(numba_threads: int, torch_threads: int | None) -> None:
         torch.set_num_threads(torch_threads)
 
 
+def _load_blas() -> None:
+    """Load scipy's BLAS before a limit is set: threadpoolctl limits the libraries loaded at the
+    time, and numba's compiled code calls scipy's BLAS (``scipy.linalg.cython_blas``), which it
+    loads on its first compilation, often inside the block, where the pool would keep its size."""
+    import scipy.linalg  # noqa: F401
+
+
 def single_threaded_learner() -> None:
     """Numba, torch and numpy's BLAS on one thread from now on (the process's training setting;
     it stays after training)."""
     from threadpoolctl import threadpool_limits
 
     _hold(1, 1)
+    _load_blas()
     threadpool_limits(limits=1, user_api="blas")
 
 
@@ -56,6 +64,7 @@ def single_threaded() -> Iterator[None]:
     torch = sys.modules.get("torch")
     torch_threads = torch.get_num_threads() if torch is not None else None
     _hold(1, None if torch is None else 1)
+    _load_blas()
     try:
         with threadpool_limits(limits=1, user_api="blas"):
             yield

@@ -1,7 +1,7 @@
 """Shared test set-up. The tests are grouped by area: ``envs/`` (simulator, envs, other
 libraries' clients), ``baselines/`` (the controllers, LQG), ``agents/`` (training, faults and
 resume, sweeps, reporting), ``project/`` (docs, install, committed results). Nothing is marked
-slow: the whole suite is the README's test command (about 6 minutes on 2 quiet cores;
+slow: the whole suite is the README's test command (about 9 minutes on 2 quiet cores;
 pytest prints the ten slowest tests)."""
 
 from __future__ import annotations

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -677,7 +680,16 @@ def test_episodes_are_scored_on_one_thread_and_the_threads_are_restored():
             return np.zeros((len(obs), 3), dtype=np.float32), state
 
     pools = numba.config.NUMBA_NUM_THREADS
-    assert pools >= 2, "the check needs a machine of two cores or more"
+    if pools < 2:  # one core: numba's pool has one thread, so run the check where it has two
+        name = "test_episodes_are_scored_on_one_thread_and_the_threads_are_restored"
+        done = subprocess.run(
+            [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", f"{__file__}::{name}"],
+            env={**os.environ, "NUMBA_NUM_THREADS": "2"},
+            capture_output=True,
+            text=True,
+        )
+        assert done.returncode == 0 and done.stdout.split()[-4:-2] == ["1", "passed"], done.stdout[-3000:]
+        return
     before = (numba.get_num_threads(), torch.get_num_threads())
     try:
         numba.set_num_threads(pools)
