@@ -1,5 +1,5 @@
 """LQG designs that know the task suite's scenario: the actuator's dynamics, the sensors' faults,
-the VIV current's drag.
+the VIV current's drag, the heave-driven tension.
 
 Each is :class:`baselines.lqg.LQGController` (the same linearised plant, the same cost, the
 same disturbance model and noise levels) with what the env's config declares added to the
@@ -56,6 +56,17 @@ place of the base current's sheared profile (which the scenario replaces), with 
 formula). It does not model the wake's lift or its fluid-added damping: on the hard level the
 mean drag of the fast stepped current is what costs LQG, the lift next to nothing
 (``python -m results.viv_drag``; docs/suite.md).
+
+**LQGHeaveController** (``lqg_heave``). A gain schedule over the top tension: LQG's transverse
+axes (``p``, ``q``; the tension does not act on the axial one) designed at each tension of a grid
+``TENSION_GRID x T0`` (the linearised scheme at that pre-tension, the same cost, noise and
+priors), and each period the LQR gain, the Kalman gain and the filter's model ``(A, b)``
+interpolated linearly in the tension the env has now (held at the grid's ends). Frozen-time
+scheduling: each period is designed as if the tension stayed. The tension is read each period from
+the env's simulator, what a load cell on the tensioner measures; the agents' observation does not
+carry it, so this design knows more than they can (``test_model``: it reads the deployed plant).
+It also knows the episode's drawn pre-tension, which the random task varies by +-20 %. With the
+tension at ``T0`` it *is* LQG.
 """
 
 from __future__ import annotations
@@ -89,8 +100,11 @@ __all__ = [
     "LQGActuatorController",
     "LQGActuatorTrainController",
     "LQGFaultsController",
+    "LQGHeaveController",
+    "TENSION_GRID",
     "LQGVIVController",
     "LinearActuator",
+    "top_tension_reader",
     "training_model",
     "wake_drag_columns",
 ]
@@ -512,6 +526,189 @@ class LQGVIVController(LQGController):
 
     def __repr__(self) -> str:
         return f"LQGVIVController({self.viv}, {self.design})"
+
+
+# ====================================================================== heave (the tension's schedule)
+#: The grid of the heave schedule, in multiples of the nominal pre-tension ``T0``: the random
+#: task's pre-tension (0.8-1.2 ``T0``) times the heave's swing (0.5-1.5 on the hard level's test
+#: split) spans 0.4-1.8. ``1.0`` is on it, where the schedule is LQG.
+TENSION_GRID = (0.2, 0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0)
+
+
+@dataclass(frozen=True)
+class TensionSchedule:
+    """One transverse axis's designs over :data:`TENSION_GRID`, stacked: ``K`` ``(G, n_xi)``,
+    ``K0`` ``(G, n_xi)``, ``Az`` ``(G, n_z, n_z)``, ``Bz`` ``(G, n_z)``, ``gains`` ``(G, T, n_z, 2)``
+    (each design's time-varying Kalman gains, the shorter ones held at their steady gain)."""
+
+    tensions: np.ndarray  # (G,) [N]
+    K: np.ndarray
+    K0: np.ndarray
+    Az: np.ndarray
+    Bz: np.ndarray
+    gains: np.ndarray
+
+    def weights(self, tension: np.ndarray) -> np.ndarray:
+        """``(n, G)``: the linear interpolation weights of each env's tension (two non-zero,
+        summing to 1; the nearest end of the grid outside it)."""
+        t = np.clip(np.asarray(tension, dtype=float), self.tensions[0], self.tensions[-1])
+        upper = np.clip(np.searchsorted(self.tensions, t, side="right"), 1, len(self.tensions) - 1)
+        lower = upper - 1
+        frac = (t - self.tensions[lower]) / (self.tensions[upper] - self.tensions[lower])
+        out = np.zeros((len(t), len(self.tensions)))
+        rows = np.arange(len(t))
+        out[rows, lower] = 1.0 - frac
+        out[rows, upper] = frac
+        return out
+
+
+@functools.lru_cache(maxsize=4)
+def _heave_schedules(n_elements, control_dt, limits, weights, sensor_noise, design, randomization, grid):
+    """The transverse axes' :class:`TensionSchedule` (p, then q; alike at rest, as in LQG)."""
+    params = RiserParams()
+    s = np.linspace(0.0, params.l, n_elements + 1)
+    priors_x = _initial_shape_prior(params, randomization, s)
+    priors_d = _disturbance_prior(randomization, ForceLimits(*limits))
+    schedules = []
+    for axis in range(2):
+        axes = [
+            design_axis(
+                linearize(params.replace(T=f * params.T), n_elements, control_dt)[axis],
+                limits[axis],
+                weights,
+                design,
+                design.effort_scale[axis],
+                sensor_noise,
+                priors_x[axis],
+                priors_d[axis],
+            )
+            for f in grid
+        ]
+        check_stabilising(axes, "heave-scheduled LQG design", f"{design} at the tensions {grid} x T0")
+        length = max(len(a.gains) for a in axes)
+        gains = np.stack([np.concatenate([a.gains, np.repeat(a.gains[-1:], length - len(a.gains), 0)]) for a in axes])
+        schedules.append(
+            TensionSchedule(
+                tensions=np.asarray(grid) * params.T,
+                K=np.stack([a.K for a in axes]),
+                K0=np.stack([a.K0 for a in axes]),
+                Az=np.stack([a.Az for a in axes]),
+                Bz=np.stack([a.Bz for a in axes]),
+                gains=gains,
+            )
+        )
+    return tuple(schedules)
+
+
+def top_tension_reader(env):
+    """A function of no arguments returning the top tension now [N], ``(num_envs,)``, of ``env``:
+    a ``RiserVessel3D`` env (Gymnasium-wrapped or not), its native vector env, its SB3 VecEnv
+    (VecEnv wrappers such as VecNormalize included) or an SB3 DummyVecEnv of single envs. A
+    ``ValueError`` for anything else."""
+    holder = env
+    while True:
+        task = getattr(holder, "task", None)
+        if task is not None and hasattr(task, "sim"):
+            return task.sim.tension
+        if hasattr(holder, "venv"):  # an SB3 VecEnv wrapper
+            holder = holder.venv
+        elif hasattr(holder, "envs"):  # an SB3 DummyVecEnv of single envs
+            readers = [top_tension_reader(e) for e in holder.envs]
+            return lambda: np.concatenate([reader() for reader in readers])
+        elif getattr(holder, "unwrapped", holder) is not holder:  # a Gymnasium wrapper
+            holder = holder.unwrapped
+        else:
+            raise ValueError(f"cannot read the top tension of {env!r}: not a riser env (nor a vector env of them)")
+
+
+class LQGHeaveController(LQGController):
+    """LQG gain-scheduled on the top tension (module docstring).
+
+    Args:
+        tension: a function of no arguments returning the top tension [N] now, ``(n,)`` (one per
+            env of the batch :meth:`predict` is called with); ``None``: the nominal ``T0``, which
+            makes the controller LQG. ``from_env`` reads it from the env's simulator.
+        Others: see :class:`baselines.lqg.LQGController`.
+    """
+
+    def __init__(self, tension=None, **kwargs) -> None:
+        super().__init__(**kwargs)
+        if tension is not None and not callable(tension):
+            raise ValueError(f"LQGHeaveController.tension must be a function returning the tension, got {tension!r}")
+        self.tension = tension
+        self.schedules = _heave_schedules(*self.design_key, TENSION_GRID)
+        self._weights = None
+
+    @classmethod
+    def from_env(cls, env, **kwargs):
+        kwargs.setdefault("tension", top_tension_reader(env))
+        return super().from_env(env, **kwargs)
+
+    def _tension_weights(self) -> np.ndarray:
+        n = self._num_envs
+        tension = np.full(n, RiserParams().T) if self.tension is None else np.asarray(self.tension(), dtype=float)
+        if tension.shape != (n,):
+            raise ValueError(f"LQGHeaveController.tension() must return shape ({n},), got {tension.shape}")
+        return self.schedules[0].weights(tension)
+
+    def filter_update(self, m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """LQG's update with the transverse axes' Kalman gains interpolated at the tension now."""
+        n = np.shape(m["displacement"])[0]
+        if n != self._num_envs:
+            self.reset(num_envs=n)
+        self._weights = self._tension_weights()
+        step = self._state["step"]
+        posteriors = {}
+        for i, a in enumerate(self.axes):
+            key = f"z_{a.axis}"
+            z = self._state[key]
+            y = np.stack([m["displacement"][:, i], m["slope"][:, i]], axis=1)
+            if i < 2:
+                schedule = self.schedules[i]
+                picked = schedule.gains[:, np.minimum(step, schedule.gains.shape[1] - 1)]  # (G, n, n_z, 2)
+                gain = np.einsum("eg,genk->enk", self._weights, picked)
+            else:
+                gain = a.gains[np.minimum(step, len(a.gains) - 1)]
+            z = z + np.einsum("enk,ek->en", gain, y - z @ a.Cz.T)
+            self._state[key] = z
+            posteriors[a.axis] = z
+        self._posterior = posteriors
+        return posteriors
+
+    def filter_predict(self, action: np.ndarray) -> None:
+        """LQG's time update with the transverse axes' model interpolated at the tension now."""
+        w = self._weights
+        for i, a in enumerate(self.axes):
+            key = f"z_{a.axis}"
+            z = self._state[key]
+            if i < 2:
+                schedule = self.schedules[i]
+                predicted = z @ schedule.Az.transpose(0, 2, 1)  # (G, n, n_z): each grid model's prediction
+                self._state[key] = np.einsum("eg,gen->en", w, predicted) + action[:, i, None] * (w @ schedule.Bz)
+            else:
+                self._state[key] = z @ a.Az.T + action[:, i, None] * a.Bz
+        self._state["previous_action"] = action
+        self._state["step"] = self._state["step"] + 1
+
+    def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
+        self.check_dt(dt)
+        posteriors = self.filter_update(m)
+        first = self._state["step"] == 0
+        action = np.zeros((self._num_envs, 3))
+        for i, a in enumerate(self.axes):
+            z = posteriors[a.axis]
+            xi = np.concatenate([z[:, : a.n_x], self._state["previous_action"][:, i, None], z[:, a.n_x :]], axis=1)
+            if i < 2:
+                K, K0 = self._weights @ self.schedules[i].K, self._weights @ self.schedules[i].K0  # (n, n_xi)
+                action[:, i] = -np.where(first, np.sum(xi * K0, axis=1), np.sum(xi * K, axis=1))
+            else:
+                action[:, i] = -np.where(first, xi @ a.K0, xi @ a.K)
+        action = np.clip(action, -1.0, 1.0)
+        self.filter_predict(action)
+        return action * self.limits.vector()
+
+    def __repr__(self) -> str:
+        return f"LQGHeaveController(grid={TENSION_GRID} x T0, {self.design})"
 
 
 # ====================================================================== what a design may know

@@ -81,6 +81,13 @@ BASELINES: dict[str, Baseline] = {
             scenario="viv",
         ),
         Baseline(
+            "lqg_heave",
+            "baselines.aware:LQGHeaveController",
+            "LQG gain-scheduled on the measured top tension",
+            scenario="heave",
+            test_model=True,
+        ),
+        Baseline(
             "adaptive_kf", "baselines.estimated_rates:AdaptiveKFController", "adaptive law on Kalman-filter rates"
         ),
         Baseline("sgn_kf", "baselines.estimated_rates:SgnKFController", "sgn law on Kalman-filter rates"),

@@ -48,13 +48,13 @@ def _with(design, knob: str, value: float):
     return dataclasses.replace(design, **{knob: value})
 
 
-def episode_scores(make_policy, env_id: str, seeds, steps: int = EPISODE_STEPS) -> np.ndarray:
-    """Episode costs ``(len(seeds),)`` of the policy ``make_policy(venv)`` on ``env_id``
-    (``inf`` where an episode terminated)."""
+def episode_scores(make_policy, env_id: str, seeds, steps: int = EPISODE_STEPS, **env_kwargs) -> np.ndarray:
+    """Episode costs ``(len(seeds),)`` of the policy ``make_policy(venv)`` on ``env_id`` (with
+    ``env_kwargs`` over its registered ones; ``inf`` where an episode terminated)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     seeds = [int(s) for s in seeds]
-    venv = make_sb3_vec_env(env_id, num_envs=len(seeds), max_episode_steps=None)
+    venv = make_sb3_vec_env(env_id, num_envs=len(seeds), max_episode_steps=None, **env_kwargs)
     venv._seeds = list(seeds)  # per-env seeds, read at the next reset (see tune_pd)
     observation = venv.reset()
     policy = make_policy(venv)

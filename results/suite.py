@@ -55,7 +55,11 @@ SUITE_BASELINES = ("zero", "pd", "adaptive", "adaptive_kf", "lqg")
 
 
 def task_baselines(env_id: str) -> tuple[str, ...]:
-    """The baselines scored on ``env_id``: :data:`SUITE_BASELINES` and its scenario's designs."""
+    """The baselines scored on ``env_id``: :data:`SUITE_BASELINES` and its scenario's designs; on
+    the base task every scenario's designs (each one's nominal score: LQG's where the design
+    is LQG with its scenario off, its own where it knows more, as ``lqg_heave`` the tension)."""
+    if env_id == BASE_TASK:
+        return SUITE_BASELINES + tuple(n for s in scenarios.SCENARIOS for n in scenario_baselines(s))
     scenario = next((s for s, _, e in suite_tasks() if e == env_id), None)
     return SUITE_BASELINES + (scenario_baselines(scenario) if scenario else ())
 

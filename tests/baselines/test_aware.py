@@ -12,7 +12,10 @@ from baselines.aware import (
     LQGActuatorController,
     LQGActuatorTrainController,
     LQGFaultsController,
+    LQGHeaveController,
     LQGVIVController,
+    TensionSchedule,
+    top_tension_reader,
     training_model,
     wake_drag_columns,
 )
@@ -26,6 +29,7 @@ from riser_gym.envs.sensor_faults import SensorFaults
 from riser_gym.linear import linearize
 
 LIMITS = np.array([1e7, 1e7, 2e6])
+SEEDS = [0, 1, 2, 3]  # training seeds of the score checks
 ACTUATORS = [ActuatorModel(**ACTUATOR_LEVELS[lv][sp]["actuator"]) for lv in ACTUATOR_LEVELS for sp in ("train", "test")]
 
 
@@ -222,15 +226,69 @@ def test_the_training_split_designs_know_the_training_model_only():
     assert viv == gym.make("RiserVIVHard-v1").unwrapped.config.viv
 
 
+# ---------------------------------------------------------------------- heave (tension schedule)
+SMALL = 20  # elements: the schedule's ten designs in seconds
+
+
+def test_tension_schedule_interpolates_linearly_and_holds_at_the_ends():
+    grid = np.array([1.0, 2.0, 4.0])
+    schedule = TensionSchedule(grid, *(np.zeros(1),) * 5)
+    w = schedule.weights(np.array([1.0, 1.5, 2.0, 3.0, 4.0, 0.2, 9.0]))
+    expected = [[1, 0, 0], [0.5, 0.5, 0], [0, 1, 0], [0, 0.5, 0.5], [0, 0, 1], [1, 0, 0], [0, 0, 1]]
+    np.testing.assert_allclose(w, expected, rtol=0, atol=1e-15)
+
+
+def test_heave_schedule_at_the_nominal_tension_is_lqg():
+    env = gym.make("RiserVessel3DRandom-v1", n_elements=SMALL, randomization={"tension_scale": (1.0, 1.0)})
+    reader = top_tension_reader(env)
+    env.reset(seed=0)
+    assert reader() == pytest.approx([3.0e8])  # T0: the heave is off, the pre-tension drawn at 1
+    scheduled = _rollout_actions(LQGHeaveController.from_env(env), env, 60)
+    plain = _rollout_actions(LQGController.from_env(env), env, 60)
+    np.testing.assert_allclose(scheduled, plain, rtol=1e-9, atol=1e-12)
+
+
+def test_top_tension_reader_follows_the_heave_through_wrappers():
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    venv = VecNormalize(make_sb3_vec_env("RiserHeaveHard-v1", num_envs=2, n_elements=SMALL))
+    reader = top_tension_reader(venv)
+    venv.reset()
+    seen = [reader()]
+    for _ in range(50):
+        venv.step(np.zeros((2, 3)))
+        seen.append(reader())
+    seen = np.array(seen)
+    np.testing.assert_array_equal(seen[-1], venv.venv.task.sim.tension())
+    assert seen.shape == (51, 2) and np.ptp(seen, axis=0).min() > 0.01 * 3.0e8  # the heave moves it
+    dummy = DummyVecEnv([lambda: gym.make("RiserHeaveHard-v1", n_elements=SMALL)] * 2)
+    dummy.reset()
+    assert top_tension_reader(dummy)().shape == (2,)
+    with pytest.raises(ValueError, match="cannot read the top tension"):
+        top_tension_reader(object())
+    with pytest.raises(ValueError, match="LQGHeaveController.tension must be a function"):
+        LQGHeaveController(tension=3.0e8, n_elements=SMALL)
+
+
+def test_heave_schedule_beats_lqg_on_a_plant_at_twice_the_tension():
+    # the schedule's design at 2 T0 is LQG of that plant; LQG of T0 is mismatched
+    kwargs = {"n_elements": SMALL, "randomization": {"tension_scale": (2.0, 2.0)}}
+    scheduled = episode_scores(LQGHeaveController.from_env, "RiserVessel3DRandom-v1", SEEDS, **kwargs)
+    plain = episode_scores(LQGController.from_env, "RiserVessel3DRandom-v1", SEEDS, **kwargs)
+    assert np.all(scheduled < plain), (scheduled, plain)
+
+
 def test_registry_names():
     assert baseline_class("lqg_actuator") is LQGActuatorController
     assert baseline_class("lqg_faults") is LQGFaultsController
     assert baseline_class("lqg_viv") is LQGVIVController
     assert baseline_class("lqg_actuator_train") is LQGActuatorTrainController
+    assert baseline_class("lqg_heave") is LQGHeaveController
 
 
 # ---------------------------------------------------------------------- scores (training seeds)
-SEEDS = [0, 1, 2, 3]
 
 
 def test_actuator_aware_beats_lqg_on_the_hard_level():
