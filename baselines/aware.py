@@ -562,7 +562,7 @@ class TensionSchedule:
         return out
 
 
-@functools.lru_cache(maxsize=4)
+@functools.lru_cache(maxsize=2)  # about 65 MB each, most of it the transient Kalman gains
 def _heave_schedules(n_elements, control_dt, limits, weights, sensor_noise, design, randomization, grid):
     """The transverse axes' :class:`TensionSchedule` (p, then q; alike at rest, as in LQG)."""
     params = RiserParams()
@@ -644,68 +644,37 @@ class LQGHeaveController(LQGController):
         kwargs.setdefault("tension", top_tension_reader(env))
         return super().from_env(env, **kwargs)
 
-    def _tension_weights(self) -> np.ndarray:
-        n = self._num_envs
-        tension = np.full(n, RiserParams().T) if self.tension is None else np.asarray(self.tension(), dtype=float)
-        if tension.shape != (n,):
-            raise ValueError(f"LQGHeaveController.tension() must return shape ({n},), got {tension.shape}")
-        return self.schedules[0].weights(tension)
-
     def filter_update(self, m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """LQG's update with the transverse axes' Kalman gains interpolated at the tension now."""
+        """LQG's update, with the interpolation weights of the tension now (used until the next)."""
         n = np.shape(m["displacement"])[0]
         if n != self._num_envs:
             self.reset(num_envs=n)
-        self._weights = self._tension_weights()
-        step = self._state["step"]
-        posteriors = {}
-        for i, a in enumerate(self.axes):
-            key = f"z_{a.axis}"
-            z = self._state[key]
-            y = np.stack([m["displacement"][:, i], m["slope"][:, i]], axis=1)
-            if i < 2:
-                schedule = self.schedules[i]
-                picked = schedule.gains[:, np.minimum(step, schedule.gains.shape[1] - 1)]  # (G, n, n_z, 2)
-                gain = np.einsum("eg,genk->enk", self._weights, picked)
-            else:
-                gain = a.gains[np.minimum(step, len(a.gains) - 1)]
-            z = z + np.einsum("enk,ek->en", gain, y - z @ a.Cz.T)
-            self._state[key] = z
-            posteriors[a.axis] = z
-        self._posterior = posteriors
-        return posteriors
+        tension = np.full(n, RiserParams().T) if self.tension is None else np.asarray(self.tension(), dtype=float)
+        if tension.shape != (n,):
+            raise ValueError(f"LQGHeaveController.tension() must return shape ({n},), got {tension.shape}")
+        self._weights = self.schedules[0].weights(tension)  # (n, G)
+        return super().filter_update(m)
 
-    def filter_predict(self, action: np.ndarray) -> None:
-        """LQG's time update with the transverse axes' model interpolated at the tension now."""
-        w = self._weights
-        for i, a in enumerate(self.axes):
-            key = f"z_{a.axis}"
-            z = self._state[key]
-            if i < 2:
-                schedule = self.schedules[i]
-                predicted = z @ schedule.Az.transpose(0, 2, 1)  # (G, n, n_z): each grid model's prediction
-                self._state[key] = np.einsum("eg,gen->en", w, predicted) + action[:, i, None] * (w @ schedule.Bz)
-            else:
-                self._state[key] = z @ a.Az.T + action[:, i, None] * a.Bz
-        self._state["previous_action"] = action
-        self._state["step"] = self._state["step"] + 1
+    # the transverse axes' designs interpolated at the tension now; the axial axis is LQG's
+    def _kalman_gain(self, i, a):
+        if i == 2:
+            return super()._kalman_gain(i, a)
+        gains = self.schedules[i].gains
+        picked = gains[:, np.minimum(self._state["step"], gains.shape[1] - 1)]  # (G, n, n_z, 2)
+        return np.einsum("eg,genk->enk", self._weights, picked)
 
-    def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
-        self.check_dt(dt)
-        posteriors = self.filter_update(m)
-        first = self._state["step"] == 0
-        action = np.zeros((self._num_envs, 3))
-        for i, a in enumerate(self.axes):
-            z = posteriors[a.axis]
-            xi = np.concatenate([z[:, : a.n_x], self._state["previous_action"][:, i, None], z[:, a.n_x :]], axis=1)
-            if i < 2:
-                K, K0 = self._weights @ self.schedules[i].K, self._weights @ self.schedules[i].K0  # (n, n_xi)
-                action[:, i] = -np.where(first, np.sum(xi * K0, axis=1), np.sum(xi * K, axis=1))
-            else:
-                action[:, i] = -np.where(first, xi @ a.K0, xi @ a.K)
-        action = np.clip(action, -1.0, 1.0)
-        self.filter_predict(action)
-        return action * self.limits.vector()
+    def _predicted(self, i, a, z, action):
+        if i == 2:
+            return super()._predicted(i, a, z, action)
+        schedule = self.schedules[i]
+        predicted = z @ schedule.Az.transpose(0, 2, 1)  # (G, n, n_z): each grid model's prediction
+        return np.einsum("eg,gen->en", self._weights, predicted) + action[:, None] * (self._weights @ schedule.Bz)
+
+    def _feedback(self, i, a, xi, first):
+        if i == 2:
+            return super()._feedback(i, a, xi, first)
+        K, K0 = self._weights @ self.schedules[i].K, self._weights @ self.schedules[i].K0  # (n, n_xi)
+        return -np.where(first, np.sum(xi * K0, axis=1), np.sum(xi * K, axis=1))
 
     def __repr__(self) -> str:
         return f"LQGHeaveController(grid={TENSION_GRID} x T0, {self.design})"

@@ -559,7 +559,7 @@ class LQGController(BoundaryPolicy):
             key = f"z_{a.axis}"
             z = self._state[key]
             y = np.stack([m["displacement"][:, i], m["slope"][:, i]], axis=1)
-            gain = a.gains[np.minimum(self._state["step"], len(a.gains) - 1)]  # (n, n_z, 2)
+            gain = self._kalman_gain(i, a)  # (n, n_z, 2)
             z = z + np.einsum("enk,ek->en", gain, y - z @ a.Cz.T)
             self._state[key] = z
             posteriors[a.axis] = z
@@ -570,9 +570,22 @@ class LQGController(BoundaryPolicy):
         """The time update of every axis under the applied ``action`` ``(n, 3)`` in [-1, 1]."""
         for i, a in enumerate(self.axes):
             key = f"z_{a.axis}"
-            self._state[key] = self._state[key] @ a.Az.T + action[:, i, None] * a.Bz
+            self._state[key] = self._predicted(i, a, self._state[key], action[:, i])
         self._state["previous_action"] = action
         self._state["step"] = self._state["step"] + 1
+
+    # the design of axis i, as the filter and the law use it (a gain-scheduled design overrides these)
+    def _kalman_gain(self, i: int, a: AxisDesign) -> np.ndarray:
+        """``(n, n_z, 2)``: each env's Kalman gain of axis ``i`` this period (time-varying at first)."""
+        return a.gains[np.minimum(self._state["step"], len(a.gains) - 1)]
+
+    def _predicted(self, i: int, a: AxisDesign, z: np.ndarray, action: np.ndarray) -> np.ndarray:
+        """``(n, n_z)``: the filter's prediction of axis ``i`` from ``z`` under ``action`` ``(n,)``."""
+        return z @ a.Az.T + action[:, None] * a.Bz
+
+    def _feedback(self, i: int, a: AxisDesign, xi: np.ndarray, first: np.ndarray) -> np.ndarray:
+        """``(n,)``: the LQR's action ``-K xi`` of axis ``i`` (``K0`` on an episode's first period)."""
+        return -np.where(first, xi @ a.K0, xi @ a.K)
 
     def check_dt(self, dt: float) -> None:
         """A ValueError unless ``dt`` is the control period the design is for."""
@@ -587,7 +600,7 @@ class LQGController(BoundaryPolicy):
         for i, a in enumerate(self.axes):
             z = posteriors[a.axis]
             xi = np.concatenate([z[:, : a.n_x], self._state["previous_action"][:, i, None], z[:, a.n_x :]], axis=1)
-            action[:, i] = -np.where(first, xi @ a.K0, xi @ a.K)
+            action[:, i] = self._feedback(i, a, xi, first)
         action = np.clip(action, -1.0, 1.0)
         self.filter_predict(action)
         return action * self.limits.vector()
