@@ -87,7 +87,7 @@ from baselines.lqg import (
     _disturbance_prior,
     _initial_shape_prior,
     check_stabilising,
-    design_axis,
+    design_axes,
     lqr_on_env_cost,
 )
 from riser_gym.linear import HEADINGS, linearize, static_load_columns
@@ -493,12 +493,7 @@ def _viv_designs(n_elements, control_dt, limits, weights, sensor_noise, design, 
     s = np.linspace(0.0, params.l, n_elements + 1)
     priors_x = _initial_shape_prior(params, randomization, s)
     priors_d = _disturbance_prior(replace(randomization, current_speed=speeds), ForceLimits(*limits))
-    axes = [
-        design_axis(
-            models[i], limits[i], weights, design, design.effort_scale[i], sensor_noise, priors_x[i], priors_d[i]
-        )
-        for i in range(3)
-    ]
+    axes = design_axes(models, limits, weights, design, sensor_noise, priors_x, priors_d, reuse_p=False)
     return check_stabilising(axes, "VIV-aware LQG design", f"{design} and the current {current}")
 
 
@@ -562,28 +557,32 @@ class TensionSchedule:
         return out
 
 
-@functools.lru_cache(maxsize=2)  # about 65 MB each, most of it the transient Kalman gains
+@functools.lru_cache(maxsize=2)  # about 35 MB each, most of it the transient Kalman gains
 def _heave_schedules(n_elements, control_dt, limits, weights, sensor_noise, design, randomization, grid):
     """The transverse axes' :class:`TensionSchedule` (p, then q; alike at rest, as in LQG)."""
     params = RiserParams()
     s = np.linspace(0.0, params.l, n_elements + 1)
     priors_x = _initial_shape_prior(params, randomization, s)
     priors_d = _disturbance_prior(randomization, ForceLimits(*limits))
+    per_tension = [  # (p, q) at each tension of the grid; q is p where they are alike, as in LQG
+        design_axes(
+            linearize(params.replace(T=f * params.T), n_elements, control_dt),
+            limits,
+            weights,
+            design,
+            sensor_noise,
+            priors_x,
+            priors_d,
+            axes=2,
+        )
+        for f in grid
+    ]
     schedules = []
     for axis in range(2):
-        axes = [
-            design_axis(
-                linearize(params.replace(T=f * params.T), n_elements, control_dt)[axis],
-                limits[axis],
-                weights,
-                design,
-                design.effort_scale[axis],
-                sensor_noise,
-                priors_x[axis],
-                priors_d[axis],
-            )
-            for f in grid
-        ]
+        axes = [pair[axis] for pair in per_tension]
+        if axis == 1 and all(q.K is p.K for p, q in per_tension):
+            schedules.append(schedules[0])
+            continue
         check_stabilising(axes, "heave-scheduled LQG design", f"{design} at the tensions {grid} x T0")
         length = max(len(a.gains) for a in axes)
         gains = np.stack([np.concatenate([a.gains, np.repeat(a.gains[-1:], length - len(a.gains), 0)]) for a in axes])

@@ -411,10 +411,17 @@ def _designs(
     s = np.linspace(0.0, params.l, n_elements + 1)
     priors_x = _initial_shape_prior(params, randomization, s)
     priors_d = _disturbance_prior(randomization, ForceLimits(*limits))
+    designs = design_axes(models, limits, weights, design, sensor_noise, priors_x, priors_d)
+    return check_stabilising(designs, "LQG design", f"the weights {weights} and {design}")
+
+
+def design_axes(models, limits, weights, design, sensor_noise, priors_x, priors_d, axes: int = 3, reuse_p: bool = True):
+    """:func:`design_axis` of the first ``axes`` axes of ``models``, each with its limit, effort
+    scale and priors. With ``reuse_p``, ``q`` is ``p``'s design renamed where their effort scales
+    agree: at rest the two axes have the same model, cost and noise."""
     designs = []
-    for axis in range(3):
-        if axis == 1 and design.effort_scale[1] == design.effort_scale[0]:
-            # q is p's model, cost and noise (the axes are alike at rest): reuse, renamed
+    for axis in range(axes):
+        if reuse_p and axis == 1 and design.effort_scale[1] == design.effort_scale[0]:
             designs.append(dataclasses.replace(designs[0], axis="q"))
             continue
         designs.append(
@@ -429,7 +436,7 @@ def _designs(
                 priors_d[axis],
             )
         )
-    return check_stabilising(designs, "LQG design", f"the weights {weights} and {design}")
+    return designs
 
 
 def check_stabilising(axes, what: str, knobs: str) -> tuple:
