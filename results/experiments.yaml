@@ -317,7 +317,7 @@ suite:
   suite_ppo_scratch_8m:
     label: PPO from scratch as suite_ppo_scratch, 8M env steps
     method: PPO from scratch
-    envs: {RiserHeaveHard-v1: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2], RiserVIVHard-v1: [0, 1, 2]}
+    envs: {RiserHeaveHard-v1: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2], RiserVIVHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: STEPS=8000000 bash results/suite_train.sh ppo_scratch {env} {seed}
     curves: validation
