@@ -631,9 +631,9 @@ class LQGHeaveController(LQGController):
     """
 
     def __init__(self, tension=None, **kwargs) -> None:
-        super().__init__(**kwargs)
         if tension is not None and not callable(tension):
             raise ValueError(f"LQGHeaveController.tension must be a function returning the tension, got {tension!r}")
+        super().__init__(**kwargs)
         self.tension = tension
         self.schedules = _heave_schedules(*self.design_key, TENSION_GRID)
         self._weights = None
@@ -646,8 +646,6 @@ class LQGHeaveController(LQGController):
     def filter_update(self, m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """LQG's update, with the interpolation weights of the tension now (used until the next)."""
         n = np.shape(m["displacement"])[0]
-        if n != self._num_envs:
-            self.reset(num_envs=n)
         tension = np.full(n, RiserParams().T) if self.tension is None else np.asarray(self.tension(), dtype=float)
         if tension.shape != (n,):
             raise ValueError(f"LQGHeaveController.tension() must return shape ({n},), got {tension.shape}")

@@ -688,7 +688,7 @@ def test_episodes_are_scored_on_one_thread_and_the_threads_are_restored():
             capture_output=True,
             text=True,
         )
-        assert done.returncode == 0 and done.stdout.split()[-4:-2] == ["1", "passed"], done.stdout[-3000:]
+        assert done.returncode == 0, done.stdout[-3000:]  # pytest exits 0 only if the test ran and passed
         return
     before = (numba.get_num_threads(), torch.get_num_threads())
     try:

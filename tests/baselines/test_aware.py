@@ -270,6 +270,11 @@ def test_top_tension_reader_follows_the_heave_through_wrappers():
         top_tension_reader(object())
     with pytest.raises(ValueError, match="LQGHeaveController.tension must be a function"):
         LQGHeaveController(tension=3.0e8, n_elements=SMALL)
+    env = gym.make("RiserHeaveHard-v1", n_elements=SMALL)
+    wrong = LQGHeaveController.from_env(env, tension=lambda: np.full(3, 3.0e8))
+    obs, _ = env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"tension\(\) must return shape \(1,\), got \(3,\)"):
+        wrong.predict(obs)
 
 
 def test_heave_schedule_beats_lqg_on_a_plant_at_twice_the_tension():
