@@ -104,6 +104,7 @@ __all__ = [
     "TENSION_GRID",
     "LQGVIVController",
     "LinearActuator",
+    "plant_reader",
     "top_tension_reader",
     "training_model",
     "wake_drag_columns",
@@ -599,25 +600,33 @@ def _heave_schedules(n_elements, control_dt, limits, weights, sensor_noise, desi
     return tuple(schedules)
 
 
-def top_tension_reader(env):
-    """A function of no arguments returning the top tension now [N], ``(num_envs,)``, of ``env``:
-    a ``RiserVessel3D`` env (Gymnasium-wrapped or not), its native vector env, its SB3 VecEnv
-    (VecEnv wrappers such as VecNormalize included) or an SB3 DummyVecEnv of single envs. A
-    ``ValueError`` for anything else."""
+def plant_reader(env, read):
+    """A function of no arguments returning ``read(sim)`` now for the simulator ``sim`` of
+    ``env``: a ``RiserVessel3D`` env (Gymnasium-wrapped or not), its native vector env, its SB3
+    VecEnv (VecEnv wrappers such as VecNormalize included) or an SB3 DummyVecEnv of single envs
+    (their readings concatenated). ``read`` returns one value per env of the simulator. A
+    ``ValueError`` for anything else. What a design that reads the deployed plant reads."""
     holder = env
     while True:
         task = getattr(holder, "task", None)
         if task is not None and hasattr(task, "sim"):
-            return task.sim.tension
+            sim = task.sim
+            return lambda: read(sim)
         if hasattr(holder, "venv"):  # an SB3 VecEnv wrapper
             holder = holder.venv
         elif hasattr(holder, "envs"):  # an SB3 DummyVecEnv of single envs
-            readers = [top_tension_reader(e) for e in holder.envs]
+            readers = [plant_reader(e, read) for e in holder.envs]
             return lambda: np.concatenate([reader() for reader in readers])
         elif getattr(holder, "unwrapped", holder) is not holder:  # a Gymnasium wrapper
             holder = holder.unwrapped
         else:
-            raise ValueError(f"cannot read the top tension of {env!r}: not a riser env (nor a vector env of them)")
+            raise ValueError(f"cannot read the simulator of {env!r}: not a riser env (nor a vector env of them)")
+
+
+def top_tension_reader(env):
+    """A function of no arguments returning the top tension now [N], ``(num_envs,)``, of ``env``
+    (the envs :func:`plant_reader` accepts)."""
+    return plant_reader(env, lambda sim: sim.tension())
 
 
 class LQGHeaveController(LQGController):

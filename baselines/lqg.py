@@ -269,8 +269,15 @@ def design_axis(
     sensor_noise: tuple[float, float],
     prior_x: tuple[np.ndarray, np.ndarray],
     prior_d: tuple[np.ndarray, np.ndarray],
+    extra_process: np.ndarray | None = None,
+    lqr_dynamics: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> AxisDesign:
-    """The LQR gain and the Kalman filter of one axis (module docstring)."""
+    """The LQR gain and the Kalman filter of one axis (module docstring).
+
+    For a model whose state has more than the riser's (:func:`riser_gym.linear.
+    linearize_wake_axis`): ``extra_process`` ``(n_x, n_x)`` is added to the filter's process
+    covariance of the plant state, and ``lqr_dynamics`` ``(A, b)`` replaces the model's in the
+    LQR alone (the filter keeps the model's)."""
     w_x, w_u, w_du = weights
     n_x = 2 * model.n_nodes
     b = model.b * limit  # per unit action
@@ -279,12 +286,13 @@ def design_axis(
     n_d = E.shape[1]
     n_xi = n_x + 1 + n_d
     # augmented dynamics xi+ = F xi + G a
+    A_lqr, b_lqr = (model.A, b) if lqr_dynamics is None else (lqr_dynamics[0], lqr_dynamics[1] * limit)
     F = np.zeros((n_xi, n_xi))
-    F[:n_x, :n_x] = model.A
-    F[:n_x, n_x + 1 :] = E
+    F[:n_x, :n_x] = A_lqr
+    F[:n_x, n_x + 1 :] = np.stack([b_lqr] + columns[1:], axis=1)
     F[n_x + 1 :, n_x + 1 :] = design.disturbance_decay * np.eye(n_d)
     G = np.zeros(n_xi)
-    G[:n_x] = b
+    G[:n_x] = b_lqr
     G[n_x] = 1.0
     W = np.zeros(n_x)
     W[: model.n_nodes] = w_x * model.weights
@@ -302,6 +310,8 @@ def design_axis(
     Qz = np.zeros_like(Az)
     Qz[:n_x, :n_x] = np.outer(force_col, force_col) + np.outer(load_col, load_col)
     Qz[:n_x, :n_x] += 1e-12 * np.eye(n_x)  # keeps the Riccati equation regular
+    if extra_process is not None:
+        Qz[:n_x, :n_x] += extra_process
     walks = [design.vessel_walk / limit] + ([design.drag_walk] if n_d > 1 else [])
     Qz[n_x:, n_x:] = np.diag(np.square(walks))
     noise = np.diag([max(sensor_noise[0], NOISE_FLOOR[0]) ** 2, max(sensor_noise[1], NOISE_FLOOR[1]) ** 2])
@@ -599,16 +609,19 @@ class LQGController(BoundaryPolicy):
         if not math.isclose(dt, self.control_dt, rel_tol=1e-9):
             raise ValueError(f"{type(self).__name__} is designed for dt = control_dt = {self.control_dt} s, got {dt}")
 
-    def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
-        self.check_dt(dt)
-        posteriors = self.filter_update(m)
+    def _command(self, posteriors: dict[str, np.ndarray]) -> np.ndarray:
+        """``(n, 3)``: the LQR's actions (not clipped) from the filter's ``posteriors``."""
         first = self._state["step"] == 0
         action = np.zeros((self._num_envs, 3))
         for i, a in enumerate(self.axes):
             z = posteriors[a.axis]
             xi = np.concatenate([z[:, : a.n_x], self._state["previous_action"][:, i, None], z[:, a.n_x :]], axis=1)
             action[:, i] = self._feedback(i, a, xi, first)
-        action = np.clip(action, -1.0, 1.0)
+        return action
+
+    def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
+        self.check_dt(dt)
+        action = np.clip(self._command(self.filter_update(m)), -1.0, 1.0)
         self.filter_predict(action)
         return action * self.limits.vector()
 

@@ -81,6 +81,13 @@ BASELINES: dict[str, Baseline] = {
             scenario="viv",
         ),
         Baseline(
+            "lqg_wake",
+            "baselines.wake_lqg:LQGWakeController",
+            "LQG on the linearised coupled wake-structure model, in the current's measured heading",
+            scenario="viv",
+            test_model=True,
+        ),
+        Baseline(
             "lqg_heave",
             "baselines.aware:LQGHeaveController",
             "LQG gain-scheduled on the measured top tension",

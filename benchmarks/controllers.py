@@ -30,7 +30,7 @@ from riser_gym import scenarios
 from riser_gym.registration import SUITE_BASE_ID
 
 #: The baselines timed (names of baselines/registry.py), LQG first: every ratio is to it.
-TIMED = ("lqg", "pd", "adaptive", "adaptive_kf", "lqg_actuator", "lqg_viv", "lqg_faults", "lqg_heave")
+TIMED = ("lqg", "pd", "adaptive", "adaptive_kf", "lqg_actuator", "lqg_viv", "lqg_wake", "lqg_faults", "lqg_heave")
 
 
 def task_of(name: str) -> tuple[str, dict]:

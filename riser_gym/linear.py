@@ -33,7 +33,7 @@ from riser_gym.disturbances import CurrentLoad
 from riser_gym.params import RiserParams
 from riser_gym.simulator import RiserSimulator
 
-__all__ = ["AXES", "AxisModel", "linearize", "state_of", "field_of"]
+__all__ = ["AXES", "AxisModel", "WakeAxisModel", "field_of", "linearize", "linearize_wake_axis", "state_of"]
 
 AXES = ("p", "q", "r")
 #: Perturbation sizes of the central differences: displacement [m], velocity [m/s], force [N].
@@ -166,3 +166,102 @@ def linearize(
             )
         )
     return tuple(models)
+
+
+@dataclass(frozen=True)
+class WakeAxisModel:
+    """The cross-flow axis coupled with its wake oscillators, linear over one control period.
+
+    The state is ``[y_1 .. y_N, w_1 .. w_M, y'_1 .. y'_N, w'_1 .. w'_M]``: the ``q`` axis's node
+    displacements, the wake variables of the ``M`` nodes in current (:attr:`nodes`), then their
+    rates, so that the first half are "displacements" as in :class:`AxisModel` (whose fields
+    this has, with ``g`` zero: the cross-flow axis has no static load).
+    """
+
+    axis: str
+    A: np.ndarray
+    b: np.ndarray
+    g: np.ndarray
+    load_profile: np.ndarray
+    C: np.ndarray
+    weights: np.ndarray
+    h: float
+    control_dt: float
+    nodes: np.ndarray  # (M,) the node indices (1..N) of the wake states
+
+    @property
+    def n_nodes(self) -> int:
+        return self.A.shape[0] // 2
+
+    @property
+    def n_structure(self) -> int:
+        """``N``, the riser's nodes in the state."""
+        return self.n_nodes - len(self.nodes)
+
+
+def linearize_wake_axis(wake, params: RiserParams | None = None, n_elements: int = 100, control_dt: float = 0.1):
+    """The cross-flow axis and its wake, :class:`WakeAxisModel`, linearised at rest (``w = 0``)
+    with the wake's van der Pol damping replaced by its average over the limit cycle, zero.
+
+    ``wake`` (a :class:`riser_gym.wake.WakeOscillator`) is turned to heading 0, so that the
+    cross-flow axis is ``q`` and the in-line one ``p``; ``van_der_pol`` is set to 1e-12. The
+    result is the scheme's own map (central differences of the numpy reference, as
+    :func:`linearize`): the lift ``C_L0 w``, the acceleration coupling and the fluid-added
+    damping included, the in-line mean drag cancelled by the differences."""
+    params = RiserParams() if params is None else params
+    n = n_elements
+    design = dataclasses.replace(wake, heading=0.0, van_der_pol=1e-12)
+    sim = RiserSimulator(
+        params, n_elements=n, num_envs=1, vessel_disturbance="none", distributed_load="none", backend="numpy"
+    )
+    nodes = np.flatnonzero(L.wake_coefficients(design, sim.s, sim.l, sim.h)[L.WAKE_COUPLING] > 0.0)
+    m = len(nodes)
+    size = 2 * (n + m)
+    num = 2 * size + 2
+    sim = RiserSimulator(
+        params, n_elements=n, num_envs=num, vessel_disturbance="none", distributed_load="none", backend="numpy"
+    )
+    sim.set_wake(design)
+    x0 = np.zeros((num, 3, n + 1))
+    v0 = np.zeros((num, 3, n + 1))
+    w0 = np.zeros((num, n + 1))
+    r0 = np.zeros((num, n + 1))
+    targets = (  # the state's blocks: (array, its nodes)
+        (x0[:, 1], np.arange(1, n + 1)),
+        (w0, nodes),
+        (v0[:, 1], np.arange(1, n + 1)),
+        (r0, nodes),
+    )
+    j = 0
+    for array, where in targets:
+        for node in where:
+            array[2 * j, node] = EPS_STATE
+            array[2 * j + 1, node] = -EPS_STATE
+            j += 1
+    force = np.zeros((num, 3))
+    force[2 * size, 1] = EPS_FORCE
+    force[2 * size + 1, 1] = -EPS_FORCE
+    sim.reset(displacement=x0, velocity=v0, wake=w0, wake_rate=r0)
+    sim.advance(force, control_dt)
+    after = np.concatenate(
+        [sim.displacement[:, 1, 1:], sim.wake_variable[:, nodes], sim.velocity[:, 1, 1:], sim.wake_rate[:, nodes]],
+        axis=1,
+    )
+    A = ((after[0 : 2 * size : 2] - after[1 : 2 * size : 2]) / (2 * EPS_STATE)).T
+    b = (after[2 * size] - after[2 * size + 1]) / (2 * EPS_FORCE)
+    base = linearize(params, n, control_dt)[1]  # the weights and the sensors, padded with the wake
+    C = np.zeros((2, size))
+    C[:, :n] = base.C[:, :n]
+    weights = np.concatenate([base.weights, np.zeros(m)])
+    return WakeAxisModel(
+        axis="q",
+        A=A,
+        b=b,
+        g=np.zeros(size),
+        load_profile=base.load_profile,
+        C=C,
+        weights=weights,
+        h=base.h,
+        control_dt=float(control_dt),
+        nodes=nodes,
+    )

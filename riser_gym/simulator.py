@@ -361,7 +361,7 @@ class RiserSimulator:
             raise ValueError(f"{name}[..., 0] must be 0: the riser is pinned at the seabed (s = 0)")
         return arr
 
-    def reset(self, displacement=None, velocity=None, env_ids=None, wake=None) -> None:
+    def reset(self, displacement=None, velocity=None, env_ids=None, wake=None, wake_rate=None) -> None:
         """Reset time to 0 and set the state of some (default: all) envs.
 
         Args:
@@ -370,7 +370,8 @@ class RiserSimulator:
             velocity: same shapes [m/s]; ``None`` is rest.
             env_ids: ``None`` (all), a boolean mask of shape ``(num_envs,)``, or indices.
             wake: the initial wake variables ``w`` ``(N + 1,)`` or ``(n, N + 1)``; ``None`` is
-                ``w = 0.1`` on every node (``w' = 0`` always). Kept where the wake is off.
+                ``w = 0.1`` on every node. Kept where the wake is off.
+            wake_rate: the initial ``w'``, the same shapes; ``None`` is 0 (the env's draw).
         """
         ids = self._env_indices(env_ids)
         if displacement is None:
@@ -382,12 +383,17 @@ class RiserSimulator:
         initial_wake = np.broadcast_to(
             np.asarray(0.1 if wake is None else wake, dtype=float), (len(ids), self.n_elements + 1)
         )
+        initial_rate = np.broadcast_to(
+            np.asarray(0.0 if wake_rate is None else wake_rate, dtype=float), (len(ids), self.n_elements + 1)
+        )
         if not np.all(np.isfinite(initial_wake)):
             raise ValueError("wake must be finite")
+        if not np.all(np.isfinite(initial_rate)):
+            raise ValueError("wake_rate must be finite")
         self._x[ids] = x
         self._v[ids] = v
         self._wake[ids, L.WAKE_W] = initial_wake
-        self._wake[ids, L.WAKE_RATE] = 0.0
+        self._wake[ids, L.WAKE_RATE] = initial_rate
         self._steps[ids] = 0
         self._finite[ids] = True
         self._refresh(ids)

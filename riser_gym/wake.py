@@ -192,16 +192,20 @@ class WakeCurrent:
             value = check_number(f"viv.{name}", getattr(self, name), low, high, low_open=low_open)
             object.__setattr__(self, name, value)
 
+    def at(self, speed: float, heading: float, step_fraction: float) -> WakeOscillator:
+        """The :class:`WakeOscillator` of one condition of this range, with its fixed constants."""
+        constants = {
+            f.name: getattr(self, f.name) for f in fields(WakeOscillator) if f.name in self.__dataclass_fields__
+        }
+        constants.update(speed=speed, heading=heading, step_fraction=step_fraction)
+        return WakeOscillator(**constants)
+
     def draw(self, rng: np.random.Generator, n_nodes: int) -> tuple[WakeOscillator, np.ndarray]:
         """One episode's :class:`WakeOscillator` and its initial wake ``w(0)``, ``(n_nodes,)``."""
         speed = float(rng.uniform(*self.speed))
         heading = float(rng.uniform(*self.heading))
         step = float(rng.uniform(*self.step_fraction))
-        constants = {
-            f.name: getattr(self, f.name) for f in fields(WakeOscillator) if f.name in self.__dataclass_fields__
-        }
-        constants.update(speed=speed, heading=heading, step_fraction=step)
-        wake = WakeOscillator(**constants)
+        wake = self.at(speed, heading, step)
         initial = rng.uniform(-self.initial_wake, self.initial_wake, n_nodes)
         return wake, initial
 

@@ -266,7 +266,7 @@ def test_top_tension_reader_follows_the_heave_through_wrappers():
     dummy = DummyVecEnv([lambda: gym.make("RiserHeaveHard-v1", n_elements=SMALL)] * 2)
     dummy.reset()
     assert top_tension_reader(dummy)().shape == (2,)
-    with pytest.raises(ValueError, match="cannot read the top tension"):
+    with pytest.raises(ValueError, match="cannot read the simulator"):
         top_tension_reader(object())
     with pytest.raises(ValueError, match="LQGHeaveController.tension must be a function"):
         LQGHeaveController(tension=3.0e8, n_elements=SMALL)
