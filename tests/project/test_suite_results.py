@@ -148,3 +148,18 @@ def test_probability_of_improvement_is_rliables():
             metrics.probability_of_improvement(a, b), abs=1e-12
         )
     assert suite.probability_of_improvement(np.ones((3, 1)), np.zeros((2, 1))) == 1.0
+
+
+def test_paired_comparison_of_two_policies_on_the_same_episodes():
+    from results.paired import paired
+
+    costs = suite.read_costs(suite.BASE_TASK)
+    same = paired(suite.BASE_TASK, "lqg", "lqg")
+    assert same["difference"] == 0.0 and same["interval"] == [0.0, 0.0] and same["first_better"] == 0
+    r = paired(suite.BASE_TASK, "lqg", "zero")
+    zero, lqg = np.array(list(costs["zero"].values())), np.array(list(costs["lqg"].values()))
+    assert r["difference"] == pytest.approx(zero.mean() - lqg.mean(), rel=1e-12)
+    assert r["interval"][0] < r["difference"] < r["interval"][1]
+    assert r["first_better"] == int(np.sum(np.array([costs["zero"][e] - costs["lqg"][e] for e in costs["lqg"]]) > 0))
+    with pytest.raises(ValueError, match="'nobody' is not scored"):
+        paired(suite.BASE_TASK, "nobody", "lqg")
