@@ -663,19 +663,31 @@ class LQGHeaveController(LQGController):
         return super().filter_update(m)
 
     # the transverse axes' designs interpolated at the tension now; the axial axis is LQG's
+    def _in_use(self):
+        """``(g, rows, weights)`` for each grid design some env weighs now (two per env at most):
+        the interpolations below touch only those."""
+        for g in np.flatnonzero(self._weights.any(axis=0)):
+            rows = np.flatnonzero(self._weights[:, g])
+            yield g, rows, self._weights[rows, g, None]
+
     def _kalman_gain(self, i, a):
         if i == 2:
             return super()._kalman_gain(i, a)
-        gains = self.schedules[i].gains
-        picked = gains[:, np.minimum(self._state["step"], gains.shape[1] - 1)]  # (G, n, n_z, 2)
-        return np.einsum("eg,genk->enk", self._weights, picked)
+        gains = self.schedules[i].gains  # (G, T, n_z, 2)
+        step = np.minimum(self._state["step"], gains.shape[1] - 1)
+        out = np.zeros((len(step), *gains.shape[2:]))
+        for g, rows, w in self._in_use():
+            out[rows] += w[:, :, None] * gains[g, step[rows]]
+        return out
 
     def _predicted(self, i, a, z, action):
         if i == 2:
             return super()._predicted(i, a, z, action)
         schedule = self.schedules[i]
-        predicted = z @ schedule.Az.transpose(0, 2, 1)  # (G, n, n_z): each grid model's prediction
-        return np.einsum("eg,gen->en", self._weights, predicted) + action[:, None] * (self._weights @ schedule.Bz)
+        out = action[:, None] * (self._weights @ schedule.Bz)
+        for g, rows, w in self._in_use():
+            out[rows] += w * (z[rows] @ schedule.Az[g].T)
+        return out
 
     def _feedback(self, i, a, xi, first):
         if i == 2:

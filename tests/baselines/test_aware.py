@@ -277,6 +277,29 @@ def test_top_tension_reader_follows_the_heave_through_wrappers():
         wrong.predict(obs)
 
 
+def test_heave_schedule_blends_the_two_designs_around_each_tension():
+    """Between grid points the filter's prediction, its gain and the LQR's action are the
+    weighted sums over the whole grid (the schedule computes only the two designs in use)."""
+    controller = LQGHeaveController(n_elements=SMALL)
+    rng = np.random.default_rng(0)
+    tensions = 3.0e8 * np.array([0.5, 0.93, 1.0, 1.37, 1.8])
+    controller.reset(num_envs=len(tensions))
+    controller._state["step"][:] = [0, 3, 50, 2000, 1]
+    controller._weights = controller.schedules[0].weights(tensions)
+    w, schedule, a = controller._weights, controller.schedules[0], controller.axes[0]
+    z = rng.standard_normal((len(tensions), schedule.Az.shape[1]))
+    action = rng.uniform(-1, 1, len(tensions))
+    expected = np.einsum("eg,gen->en", w, z @ schedule.Az.transpose(0, 2, 1)) + action[:, None] * (w @ schedule.Bz)
+    np.testing.assert_allclose(controller._predicted(0, a, z, action), expected, rtol=1e-12, atol=1e-12)
+    step = np.minimum(controller._state["step"], schedule.gains.shape[1] - 1)
+    expected = np.einsum("eg,genk->enk", w, schedule.gains[:, step])
+    np.testing.assert_allclose(controller._kalman_gain(0, a), expected, rtol=1e-12, atol=1e-15)
+    xi = rng.standard_normal((len(tensions), schedule.K.shape[1]))
+    first = np.array([True, False, False, False, True])
+    expected = -np.where(first, np.sum(xi * (w @ schedule.K0), 1), np.sum(xi * (w @ schedule.K), 1))
+    np.testing.assert_allclose(controller._feedback(0, a, xi, first), expected, rtol=1e-12)
+
+
 def test_heave_schedule_beats_lqg_on_a_plant_at_twice_the_tension():
     # the schedule's design at 2 T0 is LQG of that plant; LQG of T0 is mismatched
     kwargs = {"n_elements": SMALL, "randomization": {"tension_scale": (2.0, 2.0)}}
