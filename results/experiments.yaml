@@ -321,6 +321,13 @@ suite:
     status: ablation
     train: STEPS=8000000 bash results/suite_train.sh ppo_scratch {env} {seed}
     curves: validation
+  suite_ppo_scratch_16m:
+    label: PPO from scratch as suite_ppo_scratch, 16M env steps
+    method: PPO from scratch
+    envs: {RiserSensorFaultsHard-v1: [0]}
+    status: ablation
+    train: STEPS=16000000 bash results/suite_train.sh ppo_scratch {env} {seed}
+    curves: validation
   suite_sac_scratch:
     label: SAC from scratch (the random task's recipe, 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SAC from scratch
