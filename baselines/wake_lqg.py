@@ -247,8 +247,48 @@ def search(env_id: str = "RiserVIVHard-v1", seeds=tuple(range(8)), noises=(0.01,
     return lines
 
 
+def tracking(speed: float = 2.4, heading: float = 0.7, periods: int = 600, seed: int = 1) -> list[str]:
+    """How well the filter follows the wake: VIV hard's design on the nominal plant in a steady
+    stepped current (``speed`` [m/s], ``heading`` [rad], the design's step fraction), over the
+    second half of ``periods``: the correlation of the estimated and the true ``w`` node by node,
+    their amplitude ratio, and the same for ``w`` projected on ``sin(k pi s / l)``, k = 1..8."""
+    import gymnasium as gym
+
+    viv = training_model(gym.make("RiserVIVHard-v1"), "viv")
+    steady = [viv.step_fraction[0] / 2 + viv.step_fraction[1] / 2] * 2
+    env = gym.make("RiserVessel3D-v1", viv={**viv.__dict__, "speed": [speed] * 2, "heading": [heading] * 2,
+                                            "step_fraction": steady})  # fmt: skip
+    controller = LQGWakeController.from_env(env, viv=viv)
+    cross = controller.axes[1]
+    n = controller._n_structure
+    m = (cross.n_x - 2 * n) // 2
+    nodes = np.arange(1, m + 1)
+    obs, _ = env.reset(seed=seed)
+    estimated, true = [], []
+    for k in range(periods):
+        action, _ = controller.predict(obs)
+        obs, *_ = env.step(action)
+        if k >= periods // 2:
+            estimated.append(controller._posterior[cross.axis][0, n : n + m].copy())
+            true.append(env.unwrapped.task.sim.wake_variable[0, nodes].copy())
+    est, tru = np.array(estimated), np.array(true)
+    per_node = [np.corrcoef(est[:, i], tru[:, i])[0, 1] for i in range(m)]
+    lines = [
+        f"speed {speed} m/s, heading {heading} rad, seed {seed}, periods {periods // 2}-{periods}: "
+        f"per node, median correlation {np.median(per_node):.2f}, amplitude ratio "
+        f"{np.median(est.std(0)) / np.median(tru.std(0)):.1f} (true std {np.median(tru.std(0)):.2f})"
+    ]
+    s = nodes / controller.n_elements
+    for k in range(1, 9):
+        e, t = est @ np.sin(k * np.pi * s), tru @ np.sin(k * np.pi * s)
+        r = np.corrcoef(e, t)[0, 1]
+        lines.append(f"  on sin({k} pi s / l): correlation {r:.2f}, amplitude ratio {e.std() / t.std():.1f}")
+    return lines
+
+
 def main(argv=None) -> None:
-    """``python -m baselines.wake_lqg``: :func:`search`, its log written to ``--out``."""
+    """``python -m baselines.wake_lqg``: :func:`search`, its log written to ``--out``; with
+    ``--tracking``, :func:`tracking` instead (printed)."""
     import argparse
 
     parser = argparse.ArgumentParser(description=search.__doc__)
@@ -256,7 +296,11 @@ def main(argv=None) -> None:
     parser.add_argument("--episodes", type=int, default=8, help="training seeds 0 .. episodes-1")
     parser.add_argument("--noise", type=float, nargs="+", default=[0.01, 0.1, 1.0, 3.0, 10.0])
     parser.add_argument("--out", default=None, help="log file (default results/tuning/lqg_wake_<env>.log)")
+    parser.add_argument("--tracking", action="store_true", help=tracking.__doc__.split(":")[0])
     args = parser.parse_args(argv)
+    if args.tracking:
+        print("\n".join(tracking()))
+        return
     lines = search(args.env, range(args.episodes), args.noise)
     out = Path(args.out or f"results/tuning/lqg_wake_{args.env}.log")
     out.parent.mkdir(parents=True, exist_ok=True)
