@@ -169,29 +169,16 @@ def linearize(
 
 
 @dataclass(frozen=True)
-class WakeAxisModel:
+class WakeAxisModel(AxisModel):
     """The cross-flow axis coupled with its wake oscillators, linear over one control period.
 
     The state is ``[y_1 .. y_N, w_1 .. w_M, y'_1 .. y'_N, w'_1 .. w'_M]``: the ``q`` axis's node
     displacements, the wake variables of the ``M`` nodes in current (:attr:`nodes`), then their
-    rates, so that the first half are "displacements" as in :class:`AxisModel` (whose fields
-    this has, with ``g`` zero: the cross-flow axis has no static load).
+    rates, so that the first half are "displacements" as in :class:`AxisModel`; ``g`` is zero
+    (the cross-flow axis has no static load), ``C`` and ``weights`` are zero on the wake.
     """
 
-    axis: str
-    A: np.ndarray
-    b: np.ndarray
-    g: np.ndarray
-    load_profile: np.ndarray
-    C: np.ndarray
-    weights: np.ndarray
-    h: float
-    control_dt: float
     nodes: np.ndarray  # (M,) the node indices (1..N) of the wake states
-
-    @property
-    def n_nodes(self) -> int:
-        return self.A.shape[0] // 2
 
     @property
     def n_structure(self) -> int:
