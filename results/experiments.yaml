@@ -324,7 +324,7 @@ suite:
   suite_ppo_scratch_16m:
     label: PPO from scratch as suite_ppo_scratch, 16M env steps
     method: PPO from scratch
-    envs: {RiserSensorFaultsHard-v1: [0, 1]}
+    envs: {RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: STEPS=16000000 bash results/suite_train.sh ppo_scratch {env} {seed}
     curves: validation
