@@ -162,3 +162,18 @@ def test_registry_and_errors():
         LQGWakeController(viv=viv, heading=lambda: np.zeros(3), n_elements=SMALL).predict(obs)
     with pytest.raises(ValueError, match="finite headings"):
         LQGWakeController(viv=viv, heading=lambda: np.full(2, np.nan), n_elements=SMALL).predict(obs)
+
+
+def test_the_estimate_is_turned_back_to_p_and_q():
+    """The filter works in the current's frame; its readable estimate is on p, q, r: the top
+    displacement it estimates follows the simulator's on each axis."""
+    env = gym.make("RiserVIVEasy-v1", n_elements=30)
+    controller = LQGWakeController.from_env(env)
+    obs, _ = env.reset(seed=2)
+    assert abs(math.sin(env.unwrapped.task.sim.wakes[0].heading)) > 0.2  # a heading that mixes p and q
+    for _ in range(100):
+        obs, *_ = env.step(controller.predict(obs)[0])
+    true = env.unwrapped.task.sim.displacement[0, :, -1]
+    estimate = controller.estimate[0, :, 29]  # the top node (the state leaves the pinned node out)
+    assert controller.estimate.shape == (1, 3, 60)
+    np.testing.assert_allclose(estimate[:2], true[:2], atol=0.05 * np.abs(true[:2]).max() + 1e-3)
