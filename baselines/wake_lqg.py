@@ -16,9 +16,13 @@ so a turn of the plane leaves them unchanged. The wake acts on each differently:
   of the cycle: the equivalent linearisation of Krylov and Bogoliubov), not by its value at
   ``w = 0``, where the wake grows at ``eps Omega / 2``. The coupled model is still unstable
   where the wake's frequency is near a riser mode: coupled-mode flutter, the linear mechanism of
-  lock-in (de Langre 2006). The LQR on the env's cost stabilises it; the Kalman filter estimates
-  the wake from the top-end samples, with a process noise ``wake_noise`` on each ``w'`` per
-  period (what the linear model misses of the cycle's amplitude limit).
+  lock-in (de Langre 2006). The Kalman filter uses this model, estimating the wake from the
+  top-end samples with a process noise ``wake_noise`` on each ``w'`` per period (what the linear
+  model misses of the cycle's amplitude limit). The LQR on the env's cost takes the wake as
+  running on its own (its rows cut from the riser and the force): the cycle's amplitude is the
+  van der Pol term's, which the force cannot change, so the LQR is the optimal response to the
+  estimated lift. An LQR on the coupled model (``coupled_lqr``) stabilises the linear flutter by
+  fighting that wake and saturates the thrusters (docs/baselines.md).
 - *axial*: LQG's.
 
 The design is made once, at the middle of the training split's speeds and step fractions
@@ -71,29 +75,30 @@ def design_current(viv):
 def _wake_designs(
     n_elements, control_dt, limits, weights, sensor_noise, design, randomization, viv, wake_noise, coupled
 ):
-    """The in-line, cross-flow and axial designs (module docstring), and the per-axis prior means
-    ``(p, q)`` of the riser's state and the vessel's mean force, to be turned into the frame.
+    """The in-line, cross-flow and axial designs (module docstring), the per-axis prior means
+    ``(p, q)`` of the riser's state and the vessel's mean force, to be turned into the frame, and
+    the cross-flow :class:`riser_gym.linear.WakeAxisModel` (its state's layout).
     ``coupled``: the LQR on the coupled model too (the flutter-stabilising design)."""
     params = RiserParams()
     current = (viv.profile, tuple(map(float, viv.speed)), tuple(map(float, viv.step_fraction)))
     key = (n_elements, control_dt, limits, weights, sensor_noise, design, randomization)
     inline = _viv_designs(*key, current)[0]
     model = linearize_wake_axis(design_current(viv), params, n_elements, control_dt)
-    n, m = model.n_structure, len(model.nodes)
+    m = len(model.nodes)
+    riser, wake = model.riser_entries, model.wake_entries
+    w, rate = wake[:m], wake[m:]
     s = np.linspace(0.0, params.l, n_elements + 1)
     prior_q = _initial_shape_prior(params, randomization, s)[1]
-    blocks = np.concatenate([np.arange(n), np.arange(n, 2 * n) + m])  # the riser's entries in the state
-    mean = np.zeros(2 * (n + m))
-    cov = np.zeros((2 * (n + m), 2 * (n + m)))
-    mean[blocks] = prior_q[0]
-    cov[np.ix_(blocks, blocks)] = prior_q[1]
-    cov[n : n + m, n : n + m] = viv.initial_wake**2 / 3.0 * np.eye(m) + 1e-10 * np.eye(m)
-    cov[2 * n + m :, 2 * n + m :] = RATE_PRIOR * np.eye(m)
+    mean = np.zeros(2 * model.n_nodes)
+    cov = np.zeros((2 * model.n_nodes,) * 2)
+    mean[riser] = prior_q[0]
+    cov[np.ix_(riser, riser)] = prior_q[1]
+    cov[w, w] = viv.initial_wake**2 / 3.0 + 1e-10
+    cov[rate, rate] = RATE_PRIOR
     process = np.zeros_like(cov)
-    process[2 * n + m :, 2 * n + m :] = wake_noise**2 * np.eye(m)
+    process[rate, rate] = wake_noise**2
     # the LQR's model: the wake runs on its own (its amplitude is the cycle's, which the force
     # cannot change), decaying as the disturbance states do so that the Riccati equation is regular
-    wake = np.concatenate([np.arange(n, n + m), np.arange(2 * n + m, 2 * (n + m))])
     A_lqr = model.A.copy()
     A_lqr[wake] = 0.0
     block = model.A[np.ix_(wake, wake)]
@@ -118,7 +123,7 @@ def _wake_designs(
         (inline, cross, axial), "wake-structure LQG design", f"{design}, the current {viv} and wake_noise {wake_noise}"
     )
     lqg = _designs(*key)
-    return axes, (lqg[0].prior_mean, lqg[1].prior_mean), n
+    return axes, (lqg[0].prior_mean, lqg[1].prior_mean), model
 
 
 def current_heading_reader(env):
@@ -155,7 +160,7 @@ class LQGWakeController(LQGController):
         self._turn = np.zeros((0, 2))
         self._priors = None
         if viv is not None:
-            self.axes, self._priors, self._n_structure = _wake_designs(
+            self.axes, self._priors, self.wake_model = _wake_designs(
                 *self.design_key, viv, self.wake_noise, self.coupled_lqr
             )
 
@@ -180,19 +185,16 @@ class LQGWakeController(LQGController):
         """The filters of the envs starting an episode: the p and q priors turned into the frame."""
         c, s = self._turn[fresh, 0, None], self._turn[fresh, 1, None]
         p, q = self._priors
-        n_x = 2 * self._n_structure
+        n_x = len(self.wake_model.riser_entries)  # the riser's [y, y'], then the vessel force d_v
         inline = self._state[f"z_{self.axes[0].axis}"]
         inline[fresh, : n_x + 1] = c * p[: n_x + 1] + s * q[: n_x + 1]
         cross = self._state[f"z_{self.axes[1].axis}"]
-        n, m = self._n_structure, (self.axes[1].n_x - n_x) // 2
-        riser = np.concatenate([np.arange(n), np.arange(n, 2 * n) + m, [self.axes[1].n_x]])  # with d_v
+        riser = np.append(self.wake_model.riser_entries, self.axes[1].n_x)
         cross[np.ix_(fresh, riser)] = -s * p[: n_x + 1] + c * q[: n_x + 1]
 
     def _law(self, m: dict[str, np.ndarray], dt: float) -> np.ndarray:
         self.check_dt(dt)
-        n = np.shape(m["displacement"])[0]
-        if n != self._num_envs:
-            self.reset(num_envs=n)
+        n = np.shape(m["displacement"])[0]  # the batch's state is sized by BoundaryPolicy.force
         theta = np.zeros(n) if self.heading is None else np.asarray(self.heading(), dtype=float)
         if theta.shape != (n,):
             raise ValueError(f"LQGWakeController.heading() must return shape ({n},), got {theta.shape}")
@@ -213,13 +215,11 @@ class LQGWakeController(LQGController):
         """The filter's estimate of the riser's state ``(n, 3, 2N)`` on p, q, r (turned back from the frame)."""
         if self._priors is None:
             return super().estimate
-        n = self._n_structure
-        cross = self._posterior[self.axes[1].axis]
-        m = (self.axes[1].n_x - 2 * n) // 2
-        x = self._posterior[self.axes[0].axis][:, : 2 * n]
-        y = np.concatenate([cross[:, :n], cross[:, n + m : 2 * n + m]], axis=1)
+        riser = self.wake_model.riser_entries
+        x = self._posterior[self.axes[0].axis][:, : len(riser)]
+        y = self._posterior[self.axes[1].axis][:, riser]
         c, s = self._turn[:, 0, None], self._turn[:, 1, None]
-        r = self._posterior[self.axes[2].axis][:, : 2 * n]
+        r = self._posterior[self.axes[2].axis][:, : len(riser)]
         return np.stack([c * x - s * y, s * x + c * y, r], axis=1)
 
     def __repr__(self) -> str:
@@ -260,19 +260,18 @@ def tracking(speed: float = 2.4, heading: float = 0.7, periods: int = 600, seed:
                                             "step_fraction": steady})  # fmt: skip
     controller = LQGWakeController.from_env(env, viv=viv)
     cross = controller.axes[1]
-    n = controller._n_structure
-    m = (cross.n_x - 2 * n) // 2
-    nodes = np.arange(1, m + 1)
+    model = controller.wake_model
+    nodes, w = model.nodes, model.wake_entries[: len(model.nodes)]
     obs, _ = env.reset(seed=seed)
     estimated, true = [], []
     for k in range(periods):
         action, _ = controller.predict(obs)
         obs, *_ = env.step(action)
         if k >= periods // 2:
-            estimated.append(controller._posterior[cross.axis][0, n : n + m].copy())
+            estimated.append(controller._posterior[cross.axis][0, w].copy())
             true.append(env.unwrapped.task.sim.wake_variable[0, nodes].copy())
     est, tru = np.array(estimated), np.array(true)
-    per_node = [np.corrcoef(est[:, i], tru[:, i])[0, 1] for i in range(m)]
+    per_node = [np.corrcoef(est[:, i], tru[:, i])[0, 1] for i in range(len(nodes))]
     lines = [
         f"speed {speed} m/s, heading {heading} rad, seed {seed}, periods {periods // 2}-{periods}: "
         f"per node, median correlation {np.median(per_node):.2f}, amplitude ratio "

@@ -83,6 +83,18 @@ def field_of(state: np.ndarray) -> np.ndarray:
     return np.concatenate([np.zeros((*state.shape[:-1], 1)), state[..., :n]], axis=-1)
 
 
+def top_samples_and_weights(n: int, h: float, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """``C`` ``(2, size)``: the sampled top displacement and top slope (the env's second-order
+    one-sided difference) from a state whose first ``n`` entries are the displacements of the
+    nodes 1..N; ``weights`` ``(N,)``: the trapezoid weights of ``(1/l) int (.)^2 ds`` on them."""
+    weights = np.full(n, 1.0 / n)
+    weights[-1] *= 0.5
+    slope = np.zeros((2, size))
+    slope[0, n - 1] = 1.0
+    slope[1, [n - 1, n - 2, n - 3]] = np.array([3.0, -4.0, 1.0]) / (2.0 * h)
+    return slope, weights
+
+
 #: The headings of :func:`static_load_columns`' four envs: +p, -p, +q, -q.
 HEADINGS = (0.0, np.pi, 0.5 * np.pi, -0.5 * np.pi)
 
@@ -143,11 +155,7 @@ def linearize(
     load_columns = static_load_columns(load_sim, control_dt)
     profile = L.load_profile(base, sim.s, sim.l, sim.h)[1:] * base.drag_coefficient
 
-    weights = np.full(n, 1.0 / n)
-    weights[-1] *= 0.5
-    slope = np.zeros((2, size))
-    slope[0, n - 1] = 1.0
-    slope[1, [n - 1, n - 2, n - 3]] = np.array([3.0, -4.0, 1.0]) / (2.0 * sim.h)
+    slope, weights = top_samples_and_weights(n, sim.h, size)
     models = []
     for axis in range(3):
         A = jacobian[axis * size : (axis + 1) * size, axis].T
@@ -184,6 +192,18 @@ class WakeAxisModel(AxisModel):
     def n_structure(self) -> int:
         """``N``, the riser's nodes in the state."""
         return self.n_nodes - len(self.nodes)
+
+    @property
+    def riser_entries(self) -> np.ndarray:
+        """``(2N,)``: where the riser's ``[y, y']`` (an :class:`AxisModel` state) sit in the state."""
+        n, m = self.n_structure, len(self.nodes)
+        return np.concatenate([np.arange(n), np.arange(n + m, 2 * n + m)])
+
+    @property
+    def wake_entries(self) -> np.ndarray:
+        """``(2M,)``: where the wake's ``[w, w']`` sit in the state."""
+        n, m = self.n_structure, len(self.nodes)
+        return np.concatenate([np.arange(n, n + m), np.arange(2 * n + m, 2 * (n + m))])
 
 
 def linearize_wake_axis(wake, params: RiserParams | None = None, n_elements: int = 100, control_dt: float = 0.1):
@@ -236,19 +256,16 @@ def linearize_wake_axis(wake, params: RiserParams | None = None, n_elements: int
     )
     A = ((after[0 : 2 * size : 2] - after[1 : 2 * size : 2]) / (2 * EPS_STATE)).T
     b = (after[2 * size] - after[2 * size + 1]) / (2 * EPS_FORCE)
-    base = linearize(params, n, control_dt)[1]  # the weights and the sensors, padded with the wake
-    C = np.zeros((2, size))
-    C[:, :n] = base.C[:, :n]
-    weights = np.concatenate([base.weights, np.zeros(m)])
+    C, weights = top_samples_and_weights(n, sim.h, size)  # the riser's displacements come first
     return WakeAxisModel(
         axis="q",
         A=A,
         b=b,
         g=np.zeros(size),
-        load_profile=base.load_profile,
+        load_profile=np.zeros(n),  # no static load on the cross-flow axis
         C=C,
-        weights=weights,
-        h=base.h,
+        weights=np.concatenate([weights, np.zeros(m)]),
+        h=sim.h,
         control_dt=float(control_dt),
         nodes=nodes,
     )
