@@ -243,3 +243,17 @@ def test_levels_are_json_safe_task_kwargs_with_disjoint_splits():
         TaskConfig(**splits["train"])
         disjoint_speed = train.speed[1] <= test.speed[0] or test.speed[1] <= train.speed[0]
         assert disjoint_speed or train.profile != test.profile, level
+
+
+def test_reset_sets_the_wake_rate_and_refuses_non_finite_wake_state():
+    sim = RiserSimulator(n_elements=20, num_envs=2, vessel_disturbance="none", distributed_load="none")
+    sim.set_wake(WakeOscillator(speed=1.0))
+    rate = np.linspace(-1.0, 1.0, 21)
+    sim.reset(wake=0.2, wake_rate=rate)
+    np.testing.assert_array_equal(sim.wake_rate, np.tile(rate, (2, 1)))
+    sim.reset(wake=0.2)
+    assert np.all(sim.wake_rate == 0.0)  # the default: the env's draw starts at rest
+    with pytest.raises(ValueError, match="wake_rate must be finite"):
+        sim.reset(wake_rate=np.full(21, np.nan))
+    with pytest.raises(ValueError, match="wake must be finite"):
+        sim.reset(wake=np.inf)
