@@ -61,6 +61,9 @@ __all__ = ["WAKE_NOISE", "LQGWakeController", "current_heading_reader"]
 #: The filter's process noise on each wake rate ``w'`` per period [1/s] (``python -m
 #: baselines.wake_lqg`` on the hard level's training seeds: results/tuning/).
 WAKE_NOISE = 1.0
+#: The wake noises :func:`search` scores, and its number of training episodes (seeds 0 ..).
+SEARCHED_NOISES = (0.01, 0.1, 1.0, 3.0, 10.0)
+SEARCH_EPISODES = 8
 #: Prior variance of the initial wake rates (the env starts the wake with ``w' = 0``).
 RATE_PRIOR = 1e-10
 
@@ -226,7 +229,7 @@ class LQGWakeController(LQGController):
         return f"LQGWakeController({self.viv}, wake_noise={self.wake_noise}, {self.design})"
 
 
-def search(env_id: str = "RiserVIVHard-v1", seeds=tuple(range(8)), noises=(0.01, 0.1, 1.0, 3.0, 10.0)) -> list[str]:
+def search(env_id: str = "RiserVIVHard-v1", seeds=tuple(range(SEARCH_EPISODES)), noises=SEARCHED_NOISES) -> list[str]:
     """The mean cost on the training ``seeds`` of ``env_id`` of ``lqg_viv``, of this design at
     each wake noise of ``noises`` and of the coupled LQR (at :data:`WAKE_NOISE`); log lines."""
     from baselines.aware import LQGVIVController
@@ -292,8 +295,8 @@ def main(argv=None) -> None:
 
     parser = argparse.ArgumentParser(description=search.__doc__)
     parser.add_argument("--env", default="RiserVIVHard-v1")
-    parser.add_argument("--episodes", type=int, default=8, help="training seeds 0 .. episodes-1")
-    parser.add_argument("--noise", type=float, nargs="+", default=[0.01, 0.1, 1.0, 3.0, 10.0])
+    parser.add_argument("--episodes", type=int, default=SEARCH_EPISODES, help="training seeds 0 .. episodes-1")
+    parser.add_argument("--noise", type=float, nargs="+", default=list(SEARCHED_NOISES))
     parser.add_argument("--out", default=None, help="log file (default results/tuning/lqg_wake_<env>.log)")
     parser.add_argument("--tracking", action="store_true", help=tracking.__doc__.split(":")[0])
     args = parser.parse_args(argv)
