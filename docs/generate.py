@@ -41,7 +41,8 @@ def env_ids() -> str:
     lines = ["| id | `max_episode_steps` | registered kwargs |", "|---|---|---|"]
     for env_id in [*riser_gym.ENV_IDS, *riser_gym.RESIDUAL_ENV_IDS]:
         spec = gym.spec(env_id)
-        kwargs = ", ".join(f"`{k}={v!r}`" for k, v in spec.kwargs.items()) or "(none: the defaults below)"
+        shown = {k: v for k, v in spec.kwargs.items() if k != riser_gym.registration.REGISTERED_ID}
+        kwargs = ", ".join(f"`{k}={v!r}`" for k, v in shown.items()) or "(none: the defaults below)"
         lines.append(f"| `{env_id}` | {spec.max_episode_steps} | {kwargs} |")
     return "\n".join(lines)
 

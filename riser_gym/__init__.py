@@ -10,7 +10,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
-from riser_gym.registration import ENV_IDS, RESIDUAL_ENV_IDS, register_envs
+from riser_gym.registration import ENV_IDS, RESIDUAL_ENV_IDS, register_envs, registered_kwargs
 from riser_gym.scenarios import suite
 from riser_gym.simulator import RiserSimulator, stable_dt
 
@@ -33,6 +33,7 @@ __all__ = [
     "measurements_to_observation",
     "observation_to_measurements",
     "register_envs",
+    "registered_kwargs",
     "stable_dt",
     "suite",
 ]

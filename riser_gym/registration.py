@@ -10,7 +10,17 @@ from __future__ import annotations
 
 import gymnasium as gym
 
-__all__ = ["ENV_IDS", "RESIDUAL_ENV_IDS", "check_task_id", "register_envs", "suite_env_ids", "task_ids"]
+__all__ = [
+    "ENV_IDS",
+    "REGISTERED_ID",
+    "RESIDUAL_ENV_IDS",
+    "check_registered_kwargs",
+    "check_task_id",
+    "register_envs",
+    "registered_kwargs",
+    "suite_env_ids",
+    "task_ids",
+]
 
 #: Default episode: 100 s at the default control period of 0.1 s (also the horizon a crash is
 #: charged to, :data:`riser_gym.envs.task.DEFAULT_EPISODE_STEPS`).
@@ -27,10 +37,12 @@ ENV_IDS = {
 #: The same tasks for residual RL in any library: the agent's action corrects the paper's
 #: adaptive law (``baselines.residual.ResidualWrapper``; kwargs ``alpha``, ``base``,
 #: ``smoothing`` and the task's). Single envs; ``gym.make_vec`` runs them in ``SyncVectorEnv``.
-RESIDUAL_ENV_IDS = {
-    "RiserVessel3DResidual-v1": {},
-    "RiserVessel3DRandomResidual-v1": dict(ENV_IDS["RiserVessel3DRandom-v1"]),
+#: Each wraps the base task of :data:`RESIDUAL_OF`, whose fixed kwargs it checks.
+RESIDUAL_OF = {
+    "RiserVessel3DResidual-v1": "RiserVessel3D-v1",
+    "RiserVessel3DRandomResidual-v1": "RiserVessel3DRandom-v1",
 }
+RESIDUAL_ENV_IDS = {env_id: dict(ENV_IDS[base]) for env_id, base in RESIDUAL_OF.items()}
 
 
 #: The task every suite task adds its scenario to (:mod:`riser_gym.scenarios`).
@@ -56,6 +68,37 @@ def task_ids() -> tuple[str, ...]:
     return (*ENV_IDS, *suite_env_ids())
 
 
+#: The kwarg every riser task id registers with its own name (``gym.make`` passes it to the task):
+#: the task then refuses kwargs that would make it another task under that id
+#: (:func:`check_registered_kwargs`).
+REGISTERED_ID = "registered_id"
+#: The kwargs that say which scenario a task is: an id without them is a base task (no scenario).
+SCENARIO_KWARGS = ("scenario", "level")
+
+
+def registered_kwargs(env_id: str) -> dict:
+    """The kwargs that define the riser task ``env_id`` (:func:`task_ids`; a fresh dict, without
+    :data:`REGISTERED_ID`): what ``gym.make(env_id)`` builds with no kwargs of its own."""
+    check_task_id(env_id)
+    return dict({**ENV_IDS, **suite_env_ids()}[env_id])
+
+
+def check_registered_kwargs(env_id: str, given: dict) -> None:
+    """A one-line ``ValueError`` where ``given`` (a task's kwargs, as passed) changes a kwarg that
+    ``env_id``'s registration fixes: its registered kwargs, and for every id its scenario and level
+    (a base task has none). ``gym.make(<suite id>, scenario="heave")`` would otherwise build another
+    task under the id, and every result recorded under it would be wrong. Kwargs the registration
+    leaves free (``split``, ``n_elements``, the weights, ...) are not checked here."""
+    fixed = {**dict.fromkeys(SCENARIO_KWARGS), **registered_kwargs(env_id)}
+    for name, value in fixed.items():
+        if name in given and given[name] != value:
+            raise ValueError(
+                f"{env_id} fixes {name}={value!r}, got {name}={given[name]!r}: another {name} is another task; "
+                "make it by its own id (riser_gym.suite() lists them), or build the env class without an id "
+                f"(RiserVesselEnv(**riser_gym.registered_kwargs({env_id!r}), {name}=...))"
+            )
+
+
 def check_task_id(env_id: str) -> None:
     """A one-line ``ValueError`` for an id that is not a riser task of :func:`task_ids`."""
     if env_id not in task_ids():
@@ -67,14 +110,15 @@ def check_task_id(env_id: str) -> None:
 
 def register_envs() -> None:
     """Register every id of :data:`ENV_IDS`, :data:`RESIDUAL_ENV_IDS` and the task suite
-    (:func:`suite_env_ids`; idempotent)."""
+    (:func:`suite_env_ids`; idempotent). A task id's kwargs carry its own name
+    (:data:`REGISTERED_ID`), which the task checks its kwargs against."""
     for env_id, kwargs in RESIDUAL_ENV_IDS.items():
         if env_id not in gym.registry:
             gym.register(
                 id=env_id,
                 entry_point="baselines.residual:make_residual_env",
                 max_episode_steps=MAX_EPISODE_STEPS,
-                kwargs=dict(kwargs),
+                kwargs={**kwargs, REGISTERED_ID: RESIDUAL_OF[env_id]},
             )
     for env_id, kwargs in {**ENV_IDS, **suite_env_ids()}.items():
         if env_id in gym.registry:
@@ -84,5 +128,5 @@ def register_envs() -> None:
             entry_point="riser_gym.envs.riser_env:RiserVesselEnv",
             vector_entry_point="riser_gym.envs.vector:RiserVesselVectorEnv",
             max_episode_steps=MAX_EPISODE_STEPS,
-            kwargs=dict(kwargs),
+            kwargs={**kwargs, REGISTERED_ID: env_id},
         )

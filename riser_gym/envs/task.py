@@ -150,6 +150,10 @@ class TaskConfig:
         level: ``"easy"``, ``"medium"`` or ``"hard"`` (with a scenario only).
         split: ``"train"`` (the default) or ``"test"``: the scenario's training conditions or its
             disjoint held-out ones (with a scenario only).
+        registered_id: the riser task id these kwargs were registered under (``gym.make``
+            passes it; ``None``: built without an id). A kwarg that the id's registration fixes
+            (its scenario, level and registered kwargs) given another value is refused
+            (:func:`riser_gym.registration.check_registered_kwargs`): a variant is another task.
         horizon_steps: the episode length [steps] a crash is charged to: a crash at step ``k``
             also costs the limit cost for each of the ``horizon_steps - k`` steps left.
             ``None``: :data:`DEFAULT_EPISODE_STEPS`, the registered time limit. It is a task
@@ -200,8 +204,14 @@ class TaskConfig:
     scenario: str | None = None
     level: str | None = None
     split: str = "train"
+    registered_id: str | None = None
 
     def __post_init__(self) -> None:
+        if self.registered_id is not None:
+            from riser_gym.registration import check_registered_kwargs
+
+            given = {name: getattr(self, name) for name in self.__dataclass_fields__}
+            check_registered_kwargs(self.registered_id, given)
         self._resolve_scenario()
         object.__setattr__(self, "control_dt", _number("control_dt", self.control_dt, high=MAX_CONTROL_DT))
         n_elements = _number("n_elements", self.n_elements, low=4, high=MAX_ELEMENTS, strict=False, integer=True)

@@ -12,12 +12,22 @@ import torch
 
 from agents import apg
 from agents.cli import evaluate
-from riser_gym import torch_backend
+from riser_gym import registered_kwargs, torch_backend
+from riser_gym.envs import RiserVesselVectorEnv
+
+#: Sensor noise off: the torch task's and the env's samples compare without the generators' noise.
+NO_NOISE = {"displacement_noise": 0.0, "slope_noise": 0.0}
+
+
+def noise_free_vec(env_id: str, num_envs: int, noise: dict | None = NO_NOISE) -> RiserVesselVectorEnv:
+    """``env_id``'s task with ``noise`` instead of its registered noise (a variant, so built without
+    the id, which refuses a change of the kwargs it fixes); ``None`` keeps the task's noise."""
+    return RiserVesselVectorEnv(num_envs=num_envs, **{**registered_kwargs(env_id), **(noise or {})})
 
 
 @pytest.mark.parametrize("env_id", ["RiserVessel3D-v1", "RiserVessel3DRandom-v1"])
 def test_the_torch_task_observes_and_costs_as_the_env(env_id):
-    vec = gym.make_vec(env_id, num_envs=3, displacement_noise=0.0, slope_noise=0.0)
+    vec = noise_free_vec(env_id, 3)
     obs, _ = vec.reset(seed=4)
     task = apg.TorchTask(vec)
     previous = task.sample(torch_backend.state_of(vec.unwrapped.task.sim)["x"], None)
@@ -38,7 +48,7 @@ def test_the_torch_task_observes_and_costs_as_the_env(env_id):
 def test_the_torch_task_steps_the_suite_scenarios_as_the_env(env_id):
     """Through the thrusters (delay, saturation, rate limit, lag), the wake oscillators and the
     heaved tension, the torch task's rollout is the env's: state, applied force, observation, cost."""
-    vec = gym.make_vec(env_id, num_envs=3, displacement_noise=0.0, slope_noise=0.0)
+    vec = noise_free_vec(env_id, 3)
     vec.reset(seed=4)
     task = apg.TorchTask(vec)
     sim = vec.unwrapped.task.sim
@@ -67,8 +77,7 @@ def test_the_torch_task_steps_the_suite_scenarios_as_the_env(env_id):
 def test_the_torch_task_draws_the_sensor_faults_as_the_env(noise):
     """With the env's generators, the torch task's samples are the env's: dropouts held, the
     biases and outliers added, the validity mask observed (noise-free, then with the task's noise)."""
-    kwargs = {} if noise is None else {"displacement_noise": noise, "slope_noise": noise}
-    vec = gym.make_vec("RiserSensorFaultsHard-v1", num_envs=3, **kwargs)
+    vec = noise_free_vec("RiserSensorFaultsHard-v1", 3, None if noise is None else dict.fromkeys(NO_NOISE, noise))
     obs, _ = vec.reset(seed=2)
     task = apg.TorchTask(vec)
     sim = vec.unwrapped.task.sim

@@ -10,7 +10,7 @@ import pytest
 import riser_gym
 from riser_gym import scenarios
 from riser_gym.envs.task import TaskConfig
-from riser_gym.registration import SUITE_BASE_ID, suite_env_ids
+from riser_gym.registration import REGISTERED_ID, SUITE_BASE_ID, registered_kwargs, suite_env_ids
 
 SUITE = [(s, level, env_id) for s, levels in riser_gym.suite().items() for level, env_id in levels.items()]
 #: A short episode keeps the checks cheap; the models' physics is tested in their own modules.
@@ -25,9 +25,53 @@ def test_suite_lists_four_scenarios_at_three_levels_all_registered():
     flat = [env_id for levels in ids.values() for env_id in levels.values()]
     assert len(set(flat)) == len(flat) == 12
     assert set(flat) == set(suite_env_ids())
-    base = gym.spec(SUITE_BASE_ID).kwargs
+    base = registered_kwargs(SUITE_BASE_ID)
     for scenario, level, env_id in SUITE:
-        assert gym.spec(env_id).kwargs == {**base, "scenario": scenario, "level": level}
+        assert registered_kwargs(env_id) == {**base, "scenario": scenario, "level": level}
+        assert gym.spec(env_id).kwargs == {**base, "scenario": scenario, "level": level, REGISTERED_ID: env_id}
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs"),
+    [
+        ("RiserVIVHard-v1", {"scenario": "heave"}),
+        ("RiserVIVHard-v1", {"level": "easy"}),
+        ("RiserHeaveEasy-v1", {"displacement_noise": 0.0}),
+        ("RiserActuatorMedium-v1", {"domain_randomization": False}),
+        ("RiserVessel3DRandom-v1", {"scenario": "viv", "level": "hard"}),
+        ("RiserVessel3D-v1", {"scenario": "actuator", "level": "easy"}),
+        ("RiserVessel3DRandom-v1", {"slope_noise": 0.0}),
+        ("RiserVessel3DRandomResidual-v1", {"scenario": "viv", "level": "hard"}),
+    ],
+)
+def test_a_registered_id_refuses_kwargs_that_make_it_another_task(env_id, kwargs):
+    """A suite id is its scenario, level and base kwargs; a base id has no scenario: either changed
+    under the id is a one-line error naming the id and the kwarg, on every front end."""
+    name = next(iter(kwargs))
+    for make in (gym.make, lambda i, **k: gym.make_vec(i, num_envs=2, **k)):
+        with pytest.raises(ValueError, match=rf"^{env_id.replace('Residual', '')} fixes {name}=") as error:
+            make(env_id, **kwargs)
+        assert "\n" not in str(error.value)
+        if "Residual" in env_id:
+            break  # a residual id is a single env (make_vec runs it in SyncVectorEnv, tested above)
+    with pytest.raises(ValueError, match=rf"{name}="):
+        from riser_gym.envs.sb3 import make_sb3_vec_env
+
+        make_sb3_vec_env(env_id.replace("Residual", ""), 1, **kwargs)
+
+
+def test_the_free_kwargs_and_the_registered_values_pass_and_the_classes_build_any_variant():
+    """What an id leaves free (the split, the mesh, the weights) and its own values are accepted;
+    a variant is built by the env classes without an id."""
+    from riser_gym.envs import RiserVesselEnv
+
+    env = gym.make("RiserVIVHard-v1", split="test", n_elements=20, scenario="viv", level="hard", rate_weight=5.0)
+    assert env.unwrapped.config.split == "test" and env.unwrapped.config.n_elements == 20
+    env.close()
+    variant = RiserVesselEnv(**{**registered_kwargs("RiserVIVHard-v1"), "displacement_noise": 0.0, "n_elements": 20})
+    assert variant.config.scenario == "viv" and variant.config.displacement_noise == 0.0
+    with pytest.raises(ValueError, match="env must be a riser task id"):
+        registered_kwargs("RiserBogus-v1")
 
 
 @pytest.mark.parametrize(("scenario", "level", "env_id"), SUITE, ids=[env_id for *_, env_id in SUITE])
