@@ -55,7 +55,7 @@ place of the base current's sheared profile (which the scenario replaces), with 
 ``E[U^4] / 2`` per axis over the split's speeds and uniform headings (the base design's
 formula). It does not model the wake's lift or its fluid-added damping: on the hard level the
 mean drag of the fast stepped current is what costs LQG, the lift next to nothing
-(``python -m results.viv_drag``; docs/suite.md). :mod:`baselines.wake_lqg` (``lqg_wake``) adds
+(``python -m results.studies.suite_diagnostics.viv_drag``; docs/suite.md). :mod:`baselines.wake_lqg` (``lqg_wake``) adds
 them: the coupled wake-structure model in the current's frame, on this design's in-line axis.
 
 **LQGHeaveController** (``lqg_heave``). A gain schedule over the top tension: LQG's transverse

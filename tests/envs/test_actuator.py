@@ -155,13 +155,14 @@ def test_baselines_run_with_the_actuator():
 
 
 def test_the_binding_counter_counts_where_saturation_and_the_rate_limit_clip():
-    """results/actuator_binding.py's counter, on a command of known history: a step to 0.8 of
-    the limits on the x axis under saturation 0.45 and a rate limit of 1/s (0.1 per period) binds
+    """results/studies/suite_diagnostics/actuator_binding.py's counter, on a command of known
+    history: a step to 0.8 of the limits on the x axis under saturation 0.45 and a rate limit of
+    1/s (0.1 per period) binds
     the saturation every period and the rate limit for the first 4 (0 -> 0.4 in steps of 0.1,
     then the last 0.05),
     and leaves the forces as the env's own stage gives them."""
     import riser_gym.envs.actuator as actuator
-    from results.actuator_binding import BindingCounter
+    from results.studies.suite_diagnostics.actuator_binding import BindingCounter
 
     counter = BindingCounter(actuator.limit_and_lag)
     actuator.limit_and_lag = counter

@@ -2,7 +2,7 @@
 as it is, with the wake's lift off (``lift_coefficient = 0``: the mean drag alone), and without
 the current (``speed = 0``), on the suite's 20 test episodes.
 
-    python -m results.viv_drag [--level hard]
+    python -m results.studies.suite_diagnostics.viv_drag [--level hard]
 
 A controller at the boundary can damp the lift's vibration; the mean drag's static deflection along
 the riser it can only shift. The numbers are quoted in docs/suite.md.

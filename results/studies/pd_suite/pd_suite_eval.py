@@ -1,7 +1,7 @@
 """Test-split costs of zero control, PD with the random task's gains and PD with the suite task's
 own gains (``PDController.from_env``), on one suite task:
 
-    python results/tuning/pd_suite_eval.py RiserActuatorHard-v1 [more ids] [--episodes 20 --seed 20000]
+    python -m results.studies.pd_suite.pd_suite_eval RiserActuatorHard-v1 [more ids] [--episodes 20 --seed 20000]
 
 What ``python evaluate.py --env <id> --env-kwargs '{"split": "test"}' --policies zero pd
 --seed 20000 --episodes 20 --no-plots`` does (evaluate.py's scoring loop,

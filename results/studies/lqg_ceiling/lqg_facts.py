@@ -1,6 +1,6 @@
 """The LQG figures quoted in docs/baselines.md and results/studies/lqg_ceiling.md, recomputed.
 
-    python results/lqg_facts.py
+    python -m results.studies.lqg_ceiling.lqg_facts
 
 From the committed held-out episodes (``results/RiserVessel3DRandom-v1/episodes.csv``, seeds
 20000-20019): LQG against PD, paired per seed; the estimated-rate adaptive law against zero
@@ -13,18 +13,16 @@ displacement cost and the rate cost of both.
 from __future__ import annotations
 
 import csv
-from pathlib import Path
 
 import numpy as np
 
 from agents.reporting import interval
-
-ROOT = Path(__file__).resolve().parents[1]
+from results.manifest import RESULTS
 
 
 def held_out_scores() -> dict[str, dict[int, float]]:
     scores: dict[str, dict[int, float]] = {}
-    with open(ROOT / "results/RiserVessel3DRandom-v1/episodes.csv") as handle:
+    with open(RESULTS / "RiserVessel3DRandom-v1" / "episodes.csv") as handle:
         for row in csv.DictReader(handle):
             scores.setdefault(row["policy"], {})[int(row["seed"])] = float(row["score"])
     return scores

@@ -3,7 +3,7 @@ scenario's test split (the suite's 20 test episodes), beside the episode cost an
 the commands (their rms over axes and periods as a fraction of the largest thrust; the delay
 line's idle start counts as zero).
 
-    python -m results.actuator_binding [--level hard]
+    python -m results.studies.suite_diagnostics.actuator_binding [--level hard]
 
 A clipped stage passes no gradient: where the saturation binds, the force does not depend on
 the command; where the rate limit binds, the set point moves by its bound whatever the command.

@@ -1,0 +1,1 @@
+"""The scripts of results/studies/lqg_ceiling.md."""

@@ -1,0 +1,1 @@
+"""The scripts of results/studies/suite_diagnostics.md."""
