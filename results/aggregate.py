@@ -283,7 +283,10 @@ def benchmark_md(benchmark: dict, manifest: Manifest) -> str:
         "",
         "### How each family was trained",
         "",
-        "`{env}` and `{seed}` as in the table; the run directory is then copied to `models/<env>_<id>_s<seed>/`.",
+        "`bash results/train.sh <id> <env> <seed> ...` runs each command from its family's trainer in "
+        "[`experiments.yaml`](experiments.yaml) (`{env}` and `{seed}` as in the table; a run directory that exists "
+        "is resumed) and copies the model to `models/<env>_<id>_s<seed>/`; a recorded command (`git checkout ...`) "
+        "is the history of a family no trainer reproduces.",
         "",
         "| id | method | command | study |",
         "|---|---|---|---|",
@@ -341,7 +344,10 @@ def legacy_md(benchmark: dict, manifest: Manifest) -> str:
             "",
             _table(benchmark, manifest, ("legacy",), RESULTS),
             "",
-            "Trained by " + ", ".join(f"`{c}`" for c in commands) + ", then `bash results/collect.sh`.",
+            "Trained by "
+            + ", ".join(f"`{c}`" for c in commands)
+            + ", then copied into `models/` by `results/collect.sh` (removed since: "
+            + "`git show 49ef919:results/collect.sh`).",
             "",
         ]
     )
@@ -455,10 +461,15 @@ def render(benchmark: dict, manifest: Manifest) -> dict[Path, str]:
     return out
 
 
+def benchmark_json(benchmark: dict) -> str:
+    """The text of ``results/benchmark.json``."""
+    return json.dumps(benchmark, indent=1) + "\n"
+
+
 def main() -> None:
     manifest = load()
     benchmark = aggregate(manifest)
-    BENCHMARK_JSON.write_text(json.dumps(benchmark, indent=1) + "\n")
+    BENCHMARK_JSON.write_text(benchmark_json(benchmark))
     benchmark = json.loads(BENCHMARK_JSON.read_text())  # what the tests re-render from
     for path, text in render(benchmark, manifest).items():
         path.write_text(text)

@@ -4,7 +4,7 @@ digit of an episode's metrics can differ; the tables print 4).
 
     python -m results.reproduce                 # evaluate, then tables, README, curves (~12 min on 2 cores)
     python -m results.reproduce --no-evaluate   # tables and README from the committed episodes.csv (seconds)
-    python -m results.reproduce --train ID      # print the commands that train family ID
+    python -m results.reproduce --train ID      # print the commands that train family ID (results/train.sh)
 
 1. ``evaluate.py`` on each task of the manifest: every baseline of ``baselines/registry.py`` and
    every model the manifest lists (models trained on an earlier task version are scored on the
@@ -55,11 +55,14 @@ def evaluate_commands(manifest) -> list[list[str]]:
 
 
 def train_commands(manifest, family: str) -> list[str]:
-    """The shell commands that train ``family`` (one per env and seed where the command takes
-    ``{seed}``, else one per env)."""
-    experiment = manifest.experiments[family]
+    """The shell commands that train ``family``: per env, the one trainer entry with the family's
+    seeds, or the recorded history (one per seed where it takes ``{seed}``)."""
+    experiment = manifest.families[family]
     out = []
     for env_id, seeds in experiment.envs.items():
+        if env_id in experiment.recipes:
+            out.append(f"bash results/train.sh {family} {env_id} {' '.join(map(str, seeds))}")
+            continue
         template = experiment.train[env_id]
         if "{seed}" in template:
             out += [template.format(env=env_id, seed=seed) for seed in seeds]

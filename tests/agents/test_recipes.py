@@ -61,10 +61,10 @@ def _settings(config: dict) -> dict:
 @pytest.mark.parametrize(
     "patterns",
     [
-        ["RiserVessel3D*_ppo_scratch_s*"],  # the base tasks' (the suite's: results/suite_train.sh)
+        ["RiserVessel3D*_ppo_scratch_s*"],  # the base tasks' (the suite's: results/experiments.yaml, suite:)
         # the residual recipe: a longer horizon on the nominal plant only
         ["RiserVessel3D-v1_ppo_residual_horizon_2M_s*", "RiserVessel3DRandom-v1_ppo_residual_recipe_2M_s*"],
-        ["RiserVessel3D*_sac_scratch_s*"],  # the base tasks' (the suite's: results/suite_train.sh)
+        ["RiserVessel3D*_sac_scratch_s*"],  # the base tasks' (the suite's: results/experiments.yaml, suite:)
         ["*_td3_scratch_s*"],
         ["*_sac_residual_recipe_s*"],
         ["*_td3_residual_recipe_s*"],

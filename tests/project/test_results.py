@@ -60,19 +60,21 @@ def test_the_manifest_rejects_what_it_cannot_mean(tmp_path, manifest):
     assert list(manifest.baselines) == list(TASK_BASELINES)
 
 
-def test_benchmark_json_is_the_aggregation_of_the_committed_evaluations(manifest, benchmark, monkeypatch):
-    """Every field recomputed from the CSVs; the bootstrap (seconds per row) is stubbed here and
-    recomputed for a few rows below."""
-    monkeypatch.setattr(aggregate, "iqm_interval", lambda samples: (0.0, 0.0, 0.0))
-    fresh = json.loads(json.dumps(aggregate.aggregate(manifest)))
-    assert list(fresh) == list(benchmark) == list(manifest.tasks.values())
-    for task, rows in fresh.items():
-        assert list(rows) == list(benchmark[task])
-        for name, entry in rows.items():
-            stored = dict(benchmark[task][name])
-            assert len(stored.pop("iqm_normalized")) == 3
-            entry.pop("iqm_normalized")
-            assert entry == stored, (task, name)
+def test_reproduce_without_evaluating_rebuilds_the_committed_tables_byte_for_byte(manifest, benchmark):
+    """What ``python -m results.reproduce --no-evaluate`` writes (``results.aggregate.main``: the rows
+    from the committed CSVs with every bootstrap, then the pages from the rows), without writing
+    anything: byte-equal to the committed benchmark.json, benchmark.md, legacy.md and the READMEs."""
+    fresh = aggregate.aggregate(manifest)
+    text = aggregate.benchmark_json(fresh)
+    rows = json.loads(text)
+    assert list(rows) == list(benchmark) == list(manifest.tasks.values())
+    for task in rows:
+        assert list(rows[task]) == list(benchmark[task])
+        for name, entry in rows[task].items():
+            assert entry == benchmark[task][name], (task, name)
+    assert text == aggregate.BENCHMARK_JSON.read_text()
+    for path, page in aggregate.render(rows, manifest).items():
+        assert page == path.read_text(), f"{path.relative_to(ROOT)} is not what reproduce --no-evaluate writes"
 
 
 @pytest.mark.parametrize("task, row", [("RiserVessel3DRandom-v1", "ppo_scratch"), ("RiserVessel3DRandom-v1", "pd")])
@@ -192,7 +194,8 @@ def test_reproduce_evaluates_every_baseline_and_listed_model_on_each_task(manife
         traced = command[command.index("--trace") + 1 : command.index("--out")]
         assert set(traced) <= set(policies)
     assert (
-        reproduce.train_commands(manifest, "ppo_scratch")[0] == "RAMP=1 bash results/scratch_ppo.sh RiserVessel3D-v1 0"
+        reproduce.train_commands(manifest, "ppo_scratch")[0]
+        == "bash results/train.sh ppo_scratch RiserVessel3D-v1 0 1 2 3 4"
     )
 
 

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import subprocess
 
 import numpy as np
 import pytest
@@ -86,28 +84,6 @@ def test_head_to_head_interval_separates_a_clear_winner_and_not_a_tie(tmp_path, 
             writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
     tie = suite.head_to_head("T-v1")
     assert tie["learned"] == "twin" and tie["interval"][0] < 0 < tie["interval"][1]
-
-
-@pytest.mark.parametrize(
-    ("method", "steps", "message"),
-    [
-        ("ppo_scratch", "1500000", "STEPS must be a whole number of millions, got 1500000"),
-        ("bogus", "1000000", "method must be ppo_scratch, ppo_scratch_history, sac_scratch"),
-    ],
-)
-def test_the_training_script_refuses_a_bad_budget_or_method_before_any_work(tmp_path, method, steps, message):
-    script = suite.ROOT / "results" / "suite_train.sh"
-    result = subprocess.run(
-        ["bash", str(script), method, "RiserHeaveHard-v1", "0"],
-        cwd=tmp_path,  # the script's paths are relative: nothing may appear here
-        env={**os.environ, "STEPS": steps},
-        capture_output=True,
-        text=True,
-        timeout=60,
-        check=False,
-    )
-    assert result.returncode == 2 and message in result.stderr
-    assert not any(tmp_path.iterdir())
 
 
 def test_transfer_pairs_each_method_across_the_splits_on_the_same_seeds(tmp_path, monkeypatch):
