@@ -30,8 +30,9 @@ PROG = "results/train.sh"
 
 @dataclass(frozen=True)
 class Step:
-    """One seed's work: the command to run (``None``: a finished run, kept), the run directory and
-    the model directory it is copied to, both relative to the repository root."""
+    """One seed's work: its program (a key of :data:`results.manifest.PROGRAMS`), the command to run
+    (``None``: a finished run, kept), the run directory and the model directory it is copied to,
+    both relative to the repository root."""
 
     program: str
     command: list[str] | None

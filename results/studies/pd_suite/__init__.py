@@ -1,1 +1,0 @@
-"""The scripts of results/studies/pd_suite.md."""
