@@ -435,9 +435,11 @@ class RiserSimulator:
         control = self._check_force(force)
         self._advance_steps(control, self.steps_for(duration))
 
-    def _advance_steps(self, control: np.ndarray, n_steps: int) -> None:
+    def _advance_steps(self, control: np.ndarray, n_steps: int) -> bool:
+        """:meth:`advance` of a checked ``(num_envs, 3)`` force; returns whether the batch ran on
+        numba's threads (so that a caller's per-env work after it can follow the same split)."""
         if n_steps == 0:
-            return
+            return False
         if self.backend == "numpy":
             ids = np.flatnonzero(self._finite)
             x, v, f, steps = self._x[ids], self._v[ids], self._force[ids], self._steps[ids]
@@ -461,10 +463,10 @@ class RiserSimulator:
             self._wake[ids] = wake
             self._finite[ids] = np.isfinite(x).all(axis=(1, 2)) & np.isfinite(v).all(axis=(1, 2))
             self._finite[ids] &= np.isfinite(wake[:, :2]).all(axis=(1, 2))
-            return
+            return False
         if self.backend == "torch":
             self._advance_torch(control, n_steps)
-            return
+            return False
         from riser_gym import _kernel
 
         parallel = self.num_envs >= PARALLEL_THRESHOLD and _kernel.nb.get_num_threads() > 1
@@ -485,6 +487,7 @@ class RiserSimulator:
             self.h,
             False,
         )
+        return parallel
 
     def _advance_torch(self, control: np.ndarray, n_steps: int) -> None:
         import torch

@@ -1,7 +1,9 @@
 """The task's per-step sensor and cost arithmetic, fused in one numba loop over the batch.
 
 Thirty-odd small numpy operations per step would cost more than the physics of one riser
-(about 10 us per 0.1 s); this loop does them in one call. Each env's row is computed alone
+(about 10 us per 0.1 s); this loop does them in one call, and a step's loop runs each env on the
+thread that has just advanced it (reading a field from another core's cache costs about as
+much as the arithmetic). Each env's row is computed alone
 and in a fixed order, so a batch gives bit-for-bit the numbers of single envs.
 :mod:`riser_gym.envs.task` documents the quantities; the tests recompute them with numpy.
 """
@@ -9,7 +11,6 @@ and in a fixed order, so a batch gives bit-for-bit the numbers of single envs.
 from __future__ import annotations
 
 import numba
-import numpy as np
 
 
 @numba.njit(cache=True)
@@ -18,6 +19,74 @@ def _scaled(value, inverse_scale, bound):
     if scaled != scaled:  # NaN (a non-finite state): 0, inside the space
         return 0.0
     return min(max(scaled, -bound), bound)
+
+
+@numba.njit(cache=True)
+def _sense(e, k, exact, noise, valid, previous_sample, inverse_control_dt, inverse_scales, bound, observation):
+    """Signal ``k`` of env ``e`` (of :func:`observe_and_score`): its sample, rate and observation."""
+    sample = exact + noise[e, k]
+    if not valid[e, k]:
+        sample = previous_sample[e, k]
+    rate = (sample - previous_sample[e, k]) * inverse_control_dt
+    previous_sample[e, k] = sample
+    observation[e, k] = _scaled(sample, inverse_scales[k], bound)
+    observation[e, 6 + k] = _scaled(rate, inverse_scales[6 + k], bound)
+
+
+@numba.njit(cache=True)
+def _observe_and_score_env(
+    e,
+    x,
+    noise,
+    valid,
+    previous_sample,
+    inverse_control_dt,
+    inverse_2h,
+    inverse_scales,
+    bound,
+    node_weights,
+    action,
+    previous_action,
+    has_previous_action,
+    weights,
+    observation,
+    costs,
+    max_abs,
+    top,
+):
+    """:func:`observe_and_score` of env ``e``."""
+    m = x.shape[2]
+    for axis in range(3):
+        end = x[e, axis, m - 1]
+        slope = (3.0 * end - 4.0 * x[e, axis, m - 2] + x[e, axis, m - 3]) * inverse_2h
+        top[e, axis] = end
+        top[e, 3 + axis] = slope
+        _sense(e, axis, end, noise, valid, previous_sample, inverse_control_dt, inverse_scales, bound, observation)
+        _sense(
+            e, 3 + axis, slope, noise, valid, previous_sample, inverse_control_dt, inverse_scales, bound, observation
+        )
+    # The running sum keeps its order (its rounding); the largest |x| is the same in any order
+    # (a finite state has no NaN; a non-finite one's is replaced by end_period), so each node's
+    # three directions are compared off the running chain.
+    mean_square = 0.0
+    largest = 0.0
+    for j in range(m):
+        p, q, r = x[e, 0, j], x[e, 1, j], x[e, 2, j]
+        mean_square += node_weights[j] * (p**2 + q**2 + r**2)
+        largest = max(largest, max(abs(p), max(abs(q), abs(r))))
+    effort = 0.0
+    change = 0.0
+    for axis in range(3):
+        effort += action[e, axis] ** 2
+        if has_previous_action[e]:
+            change += (action[e, axis] - previous_action[e, axis]) ** 2
+        previous_action[e, axis] = action[e, axis]
+    has_previous_action[e] = True
+    costs[e, 0] = weights[0] * mean_square
+    costs[e, 1] = weights[1] * effort
+    costs[e, 2] = weights[2] * change
+    costs[e, 3] = mean_square
+    max_abs[e] = largest
 
 
 @numba.njit(cache=True)
@@ -54,49 +123,33 @@ def observe_and_score(
     * ``max_abs[e]``: the largest ``|x|`` over nodes and directions; ``top[e]``: the exact
       (noise-free) top displacement and slope.
     """
-    n, _, m = x.shape
-    sample = np.empty(6)
-    for e in range(n):
-        if not active[e]:
-            continue
-        for axis in range(3):
-            end = x[e, axis, m - 1]
-            slope = (3.0 * end - 4.0 * x[e, axis, m - 2] + x[e, axis, m - 3]) * inverse_2h
-            top[e, axis] = end
-            top[e, 3 + axis] = slope
-            sample[axis] = end + noise[e, axis]
-            sample[3 + axis] = slope + noise[e, 3 + axis]
-        for k in range(6):
-            if not valid[e, k]:
-                sample[k] = previous_sample[e, k]
-            rate = (sample[k] - previous_sample[e, k]) * inverse_control_dt
-            previous_sample[e, k] = sample[k]
-            observation[e, k] = _scaled(sample[k], inverse_scales[k], bound)
-            observation[e, 6 + k] = _scaled(rate, inverse_scales[6 + k], bound)
-        mean_square = 0.0
-        largest = 0.0
-        for j in range(m):
-            square = x[e, 0, j] ** 2 + x[e, 1, j] ** 2 + x[e, 2, j] ** 2
-            mean_square += node_weights[j] * square
-            for axis in range(3):
-                largest = max(largest, abs(x[e, axis, j]))
-        effort = 0.0
-        change = 0.0
-        for axis in range(3):
-            effort += action[e, axis] ** 2
-            if has_previous_action[e]:
-                change += (action[e, axis] - previous_action[e, axis]) ** 2
-            previous_action[e, axis] = action[e, axis]
-        has_previous_action[e] = True
-        costs[e, 0] = weights[0] * mean_square
-        costs[e, 1] = weights[1] * effort
-        costs[e, 2] = weights[2] * change
-        costs[e, 3] = mean_square
-        max_abs[e] = largest
+    for e in range(x.shape[0]):
+        if active[e]:
+            _observe_and_score_env(
+                e,
+                x,
+                noise,
+                valid,
+                previous_sample,
+                inverse_control_dt,
+                inverse_2h,
+                inverse_scales,
+                bound,
+                node_weights,
+                action,
+                previous_action,
+                has_previous_action,
+                weights,
+                observation,
+                costs,
+                max_abs,
+                top,
+            )
 
 
 @numba.njit(cache=True)
-def end_period(
+def _end_period_env(
+    e,
     finite,
     elapsed_steps,
     simulator_steps,
@@ -116,8 +169,73 @@ def end_period(
     termination_code,
     parts,
 ):
-    """The episode end and the bill of a control period, for every env ``e`` (after
-    :func:`observe_and_score`, whose ``costs`` and ``max_abs`` it reads):
+    """The episode end and the bill of env ``e``'s control period (:func:`end_period`)."""
+    steps = elapsed_steps[e] + 1
+    elapsed_steps[e] = steps
+    displacement_cost, mean_square = costs[e, 0], costs[e, 3]
+    termination_cost = 0.0
+    code = 0
+    largest = max_abs[e]
+    if not finite[e]:
+        code = non_finite_code
+        mean_square = displacement_limit * displacement_limit
+        largest = displacement_limit
+        top[e, :] = 0.0
+    elif max_abs[e] > displacement_limit:
+        code = limit_code
+    if code != 0:
+        displacement_cost = limit_cost
+        termination_cost = limit_cost * max(horizon - steps, 0)
+    termination_code[e] = code
+    terminated[e] = code != 0
+    truncated[e] = max_episode_steps > 0 and steps >= max_episode_steps
+    parts[0, e] = displacement_cost
+    parts[1, e] = costs[e, 1]
+    parts[2, e] = costs[e, 2]
+    parts[3, e] = termination_cost
+    parts[4, e] = mean_square
+    parts[5, e] = largest
+    parts[6, e] = simulator_steps[e] * dt
+    reward[e] = -(displacement_cost + costs[e, 1] + costs[e, 2] + termination_cost)
+
+
+def _end_period_batch(
+    x,
+    active,
+    noise,
+    valid,
+    previous_sample,
+    inverse_control_dt,
+    inverse_2h,
+    inverse_scales,
+    bound,
+    node_weights,
+    action,
+    previous_action,
+    has_previous_action,
+    weights,
+    observation,
+    costs,
+    max_abs,
+    top,
+    finite,
+    elapsed_steps,
+    simulator_steps,
+    dt,
+    displacement_limit,
+    limit_cost,
+    horizon,
+    max_episode_steps,
+    limit_code,
+    non_finite_code,
+    reward,
+    terminated,
+    truncated,
+    termination_code,
+    parts,
+):
+    """A control period's end for every env ``e``: :func:`observe_and_score` where ``active[e]``
+    (its first eighteen arguments), then the episode end and the bill (the rest):
 
     * ``elapsed_steps[e] += 1``; ``truncated[e]``: ``elapsed_steps[e] >= max_episode_steps``
       (never where ``max_episode_steps`` is 0);
@@ -132,32 +250,57 @@ def end_period(
     * ``parts[:, e] = (displacement, effort, rate, termination cost, mean square, max_abs,
       time)``, the time ``simulator_steps[e] * dt`` [s], and ``reward[e] = -(displacement +
       effort + rate + termination cost)``, added in that order.
+
+    The batch loop is a ``prange`` like the simulator's: :data:`end_period_parallel` runs each
+    env on the thread that has just advanced it, whose cache holds its field.
     """
-    for e in range(finite.shape[0]):
-        steps = elapsed_steps[e] + 1
-        elapsed_steps[e] = steps
-        displacement_cost, mean_square = costs[e, 0], costs[e, 3]
-        termination_cost = 0.0
-        code = 0
-        largest = max_abs[e]
-        if not finite[e]:
-            code = non_finite_code
-            mean_square = displacement_limit * displacement_limit
-            largest = displacement_limit
-            top[e, :] = 0.0
-        elif max_abs[e] > displacement_limit:
-            code = limit_code
-        if code != 0:
-            displacement_cost = limit_cost
-            termination_cost = limit_cost * max(horizon - steps, 0)
-        termination_code[e] = code
-        terminated[e] = code != 0
-        truncated[e] = max_episode_steps > 0 and steps >= max_episode_steps
-        parts[0, e] = displacement_cost
-        parts[1, e] = costs[e, 1]
-        parts[2, e] = costs[e, 2]
-        parts[3, e] = termination_cost
-        parts[4, e] = mean_square
-        parts[5, e] = largest
-        parts[6, e] = simulator_steps[e] * dt
-        reward[e] = -(displacement_cost + costs[e, 1] + costs[e, 2] + termination_cost)
+    for e in numba.prange(x.shape[0]):
+        if active[e]:
+            _observe_and_score_env(
+                e,
+                x,
+                noise,
+                valid,
+                previous_sample,
+                inverse_control_dt,
+                inverse_2h,
+                inverse_scales,
+                bound,
+                node_weights,
+                action,
+                previous_action,
+                has_previous_action,
+                weights,
+                observation,
+                costs,
+                max_abs,
+                top,
+            )
+        _end_period_env(
+            e,
+            finite,
+            elapsed_steps,
+            simulator_steps,
+            dt,
+            displacement_limit,
+            limit_cost,
+            horizon,
+            max_episode_steps,
+            limit_code,
+            non_finite_code,
+            costs,
+            max_abs,
+            top,
+            reward,
+            terminated,
+            truncated,
+            termination_code,
+            parts,
+        )
+
+
+#: :func:`_end_period_batch` compiled serially (cached on disk) and multi-threaded, for the
+#: batches that the simulator advances on its threads (compiled on first use in each process, as
+#: the simulator's: numba's cache would file both compilations of the one function under one key).
+end_period = numba.njit(cache=True)(_end_period_batch)
+end_period_parallel = numba.njit(cache=False, parallel=True)(_end_period_batch)

@@ -392,12 +392,16 @@ class RiserTask:
     def _observe_and_score(self, active: np.ndarray, noise: np.ndarray, action: np.ndarray, valid=None):
         """Sensors and costs of the ``active`` envs (the fused loop of :mod:`._boundary`); a sensor
         not ``valid`` repeats its previous sample (all valid where ``None``)."""
-        observation = np.zeros((self.num_envs, self.observation_size), dtype=np.float32)
-        costs = np.zeros((self.num_envs, 4))
-        max_abs = np.zeros(self.num_envs)
-        top = np.empty((self.num_envs, 6))
-        _boundary.observe_and_score(
-            self.sim.displacement,
+        arguments = self._sensor_arguments(active, noise, action, valid)
+        _boundary.observe_and_score(*arguments)
+        return self._finish_observation(active, arguments)
+
+    def _sensor_arguments(self, active: np.ndarray, noise: np.ndarray, action: np.ndarray, valid) -> tuple:
+        """The arguments of :func:`._boundary.observe_and_score`, its outputs (``observation``,
+        ``costs``, ``max_abs``, ``top``) freshly allocated last."""
+        n = self.num_envs
+        return (
+            self.sim._x,
             active,
             noise,
             self._all_valid if valid is None else valid,
@@ -411,15 +415,20 @@ class RiserTask:
             self._previous_action,
             self._has_previous_action,
             self._cost_weights,
-            observation,
-            costs,
-            max_abs,
-            top,
+            np.zeros((n, self.observation_size), dtype=np.float32),
+            np.zeros((n, 4)),
+            np.zeros(n),
+            np.empty((n, 6)),
         )
+
+    def _finish_observation(self, active: np.ndarray, arguments: tuple):
+        """``(observation, costs, max_abs, top)`` of :meth:`_sensor_arguments`' outputs, the
+        observation window's mean and the sensors' validity applied."""
+        observation, costs, max_abs, top = arguments[-4:]
         if self.config.observation_window > 1:
             self._window_mean(active, observation)
         if self._faults is not None:  # the validity mask after the twelve signals
-            observation[:, OBSERVATION_SIZE:] = self._all_valid if valid is None else valid
+            observation[:, OBSERVATION_SIZE:] = arguments[3]
         return observation, costs, max_abs, top
 
     def _window_mean(self, active: np.ndarray, observation: np.ndarray) -> None:
@@ -582,7 +591,8 @@ class RiserTask:
         force = action * self.force_limits
         if self._actuator is not None:  # the thrusters between command and force (the cost stays on the command)
             force = self._actuator.apply(force)
-        self.sim._advance_steps(force, self._period_steps)  # a finite (num_envs, 3) force: advance()'s checks hold
+        # a finite (num_envs, 3) force: advance()'s checks hold
+        threaded = self.sim._advance_steps(force, self._period_steps)
         active = self._all if skip is None else ~skip
         envs = range(n) if skip is None else np.flatnonzero(active)
         noise = self._noise(envs, rngs)
@@ -590,11 +600,14 @@ class RiserTask:
         if self._faults is not None:  # drawn after the noise, so that the fault-free tasks draw as before
             noise = self._faults.advance(envs, rngs, noise)
             valid = self._faults.valid
-        observation, costs, max_abs, top = self._observe_and_score(active, noise, action, valid)
+        arguments = self._sensor_arguments(active, noise, action, valid)
         reward, parts = np.empty(n), np.empty((len(_PARTS), n))
         terminated, truncated = np.empty(n, dtype=bool), np.empty(n, dtype=bool)
         code = np.empty(n, dtype=np.int64)
-        _boundary.end_period(
+        # on the threads that advanced the batch, each env where its field is in cache
+        end_period = _boundary.end_period_parallel if threaded else _boundary.end_period
+        end_period(
+            *arguments,
             self.sim._finite,
             self.elapsed_steps,
             self.sim._steps,
@@ -605,13 +618,11 @@ class RiserTask:
             config.max_episode_steps or 0,
             TERMINATION_CODES[DISPLACEMENT_LIMIT],
             TERMINATION_CODES[NON_FINITE],
-            costs,
-            max_abs,
-            top,
             reward,
             terminated,
             truncated,
             code,
             parts,
         )
+        observation, _, _, top = self._finish_observation(active, arguments)
         return observation, reward, terminated, truncated, parts, top, force, code
