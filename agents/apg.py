@@ -44,6 +44,7 @@ from riser_gym.envs.costs import TaskArithmetic
 from riser_gym.envs.sensor_faults import SensorFaultState
 from riser_gym.envs.task import OBSERVATION_BOUND
 from riser_gym.measurements import OBSERVATION_SIZE
+from riser_gym.protocol import check_training_split
 
 __all__ = ["APGPolicy", "TorchActuator", "TorchTask", "make_mlp", "train"]
 
@@ -246,6 +247,7 @@ def train(
     report the task's own cost."""
     if not (np.isfinite(rate_penalty) and rate_penalty >= 0.0):
         raise ValueError(f"rate_penalty must be finite and >= 0, got {rate_penalty}")
+    check_training_split(env_kwargs or {})
     from baselines.residual import base_law_class
 
     base_class = base_law_class(base)  # a bad name fails before any work

@@ -78,6 +78,17 @@ def check_env_id(env_id: str) -> None:
     check_task_id(env_id)
 
 
+def task_config(env_id: str, env_kwargs: dict | None = None):
+    """The :class:`riser_gym.envs.task.TaskConfig` that ``gym.make(env_id, **env_kwargs)`` builds
+    (its registered kwargs and time limit, then ``env_kwargs``), without building the env."""
+    import gymnasium as gym
+
+    from riser_gym.envs.task import TaskConfig
+
+    spec = gym.spec(env_id.split(":")[-1])
+    return TaskConfig(**{"max_episode_steps": spec.max_episode_steps, **spec.kwargs, **(env_kwargs or {})})
+
+
 def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:
     """The task's own checks of its keyword arguments (every number has its range there), then
     one reset and one step of a single env, so that nothing the task accepts can fail only once
@@ -313,6 +324,8 @@ def model_files(name: str | Path) -> tuple[Path, Path, Path | None]:
     elif path.is_dir():
         run_dir, model = path, None
         read_run_config(run_dir)
+    elif len(path.parts) > 1 or str(name).startswith((".", "~")):  # a path, not a baseline's name
+        raise ValueError(f"no run directory {path} (a policy that is a path names a train.py run directory)")
     else:
         raise ValueError(
             f"policy must be one of {sorted(POLICY_NAMES)}, a train.py run directory or an SB3 model "

@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from riser_gym.protocol import VALIDATION_SEED
+from riser_gym.protocol import VALIDATION_SEED, check_training_split
 
 __all__ = ["DEFAULT_EVAL_SEED", "RunConfig", "flag"]
 
@@ -207,6 +207,7 @@ class RunConfig:
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"--env-kwargs must be a JSON object, got {self.env_kwargs!r}")
         try:
+            check_training_split(self.env_kwargs)
             check_task_kwargs(self.env, self.env_kwargs)
         except ValueError as error:
             raise ValueError(f"--env-kwargs: {error}") from None

@@ -50,7 +50,10 @@ def main(argv=None) -> None:
     parser.add_argument("second")
     parser.add_argument("--split", choices=list(EPISODE_FILES), default="test")
     args = parser.parse_args(argv)
-    r = paired(args.env_id, args.first, args.second, args.split)
+    try:
+        r = paired(args.env_id, args.first, args.second, args.split)
+    except ValueError as error:  # a bad task, policy or split: one line, as the CLIs answer
+        parser.exit(2, f"results.paired: error: {error}\n")
     print(
         f"{args.env_id} ({args.split} split, {r['episodes']} episodes): {r['first']} {r['first_cost']:.3f}, "
         f"{r['second']} {r['second_cost']:.3f}; {r['second']} minus {r['first']} {r['difference']:.3f} "

@@ -136,9 +136,21 @@ def policy_label(name: str) -> str:
 
 
 def read_costs(env_id: str, split: str = "test") -> dict[str, dict[int, float]]:
-    """``{policy: {seed: cost}}`` from a task's committed episodes on ``split`` (:data:`EPISODE_FILES`)."""
+    """``{policy: {seed: cost}}`` from a task's committed episodes on ``split`` (:data:`EPISODE_FILES`);
+    a one-line ``ValueError`` for a task that is not the suite's, a bad split, or no such file."""
+    from riser_gym.registration import check_task_id
+
+    if split not in EPISODE_FILES:
+        raise ValueError(f"split must be one of {sorted(EPISODE_FILES)}, got {split!r}")
+    path = OUT / env_id / EPISODE_FILES[split]
+    if not path.is_file():
+        check_task_id(env_id)  # a task that is not the suite's: say so first
+        raise ValueError(
+            f"{env_id} has no committed episodes on the {split} split ({path.relative_to(ROOT)}); "
+            f"python -m results.suite{'' if split == 'test' else ' --split ' + split} --only {env_id} scores it"
+        )
     costs: dict[str, dict[int, float]] = {}
-    with open(OUT / env_id / EPISODE_FILES[split], newline="") as handle:
+    with open(path, newline="") as handle:
         for row in csv.DictReader(handle):
             costs.setdefault(row["policy"], {})[int(row["seed"])] = float(row["score"])
     return costs
@@ -530,10 +542,17 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     suite_ids = [env_id for *_, env_id in suite_tasks()]
     env_ids = [BASE_TASK, *suite_ids] if args.split == "test" else suite_ids
+
+    def fail(message: str) -> None:  # one line, as the CLIs answer
+        parser.exit(2, f"results.suite: error: {message}\n")
+
     if args.only:
         unknown = sorted(set(args.only) - set(env_ids))
         if unknown:
-            parser.error(f"--only: not suite tasks of the {args.split} split: {unknown}; they are {env_ids}")
+            fail(f"--only: not suite tasks of the {args.split} split: {unknown}; they are {env_ids}")
+    unknown = [p for p in args.policies or [] if p not in BASELINE_NAMES and not Path(p).is_dir()]
+    if unknown:
+        fail(f"--policies: {unknown} are neither baselines ({', '.join(BASELINE_NAMES)}) nor model directories")
     if not args.no_evaluate:
         default = env_ids if args.split == "test" else hard_tasks()
         for env_id in args.only or default:

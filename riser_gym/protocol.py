@@ -11,6 +11,12 @@ never measured on an episode that training or model selection could have seen:
 * **test**, ``[TEST_SEED, ...)``: the held-out episodes every reported number is computed on,
   ``TEST_EPISODES`` of them by default (``evaluate.py``, the sweeps, ``results/``).
 
+A suite task has two condition sets (:mod:`riser_gym.scenarios`): training and selection run on
+its training split, and every reported number is scored on its test split
+(:data:`REPORTED_SPLIT`, the default of ``evaluate.py``, the sweeps and ``results/``;
+:func:`evaluation_split`). ``train.py`` refuses the test split. The base tasks have one
+condition set.
+
 A task's score is its episode cost ``J`` (lower is better). Across tasks, costs are put on one
 scale by :func:`normalized_score`, ``(J_zero - J) / (J_zero - J_LQG)``: 0 is doing nothing, 1 is
 LQG designed on the nominal linear model, above 1 is better than LQG, below 0 worse than zero
@@ -26,10 +32,13 @@ import numpy as np
 
 __all__ = [
     "NORMALIZATION_REFERENCES",
+    "REPORTED_SPLIT",
     "TEST_EPISODES",
     "TEST_SEED",
     "VALIDATION_SEED",
+    "check_training_split",
     "check_training_seed",
+    "evaluation_split",
     "normalized_score",
     "seed_split",
     "test_seeds",
@@ -41,6 +50,8 @@ VALIDATION_SEED = 10_000
 TEST_SEED = 20_000
 #: Held-out test episodes per policy and task (seeds ``TEST_SEED .. TEST_SEED + TEST_EPISODES - 1``).
 TEST_EPISODES = 20
+#: The split of a suite task every reported number is scored on: its held-out conditions.
+REPORTED_SPLIT = "test"
 #: The baselines whose costs define the normalised score's 0 and 1.
 NORMALIZATION_REFERENCES = ("zero", "lqg")
 
@@ -62,6 +73,33 @@ def check_training_seed(name: str, seed: int) -> int:
             f"{VALIDATION_SEED}, test seeds at {TEST_SEED}), got {seed}"
         )
     return seed
+
+
+def evaluation_split(env_id: str, split: str | None = None) -> str | None:
+    """The split an evaluation of ``env_id`` scores: ``split`` if given, else
+    :data:`REPORTED_SPLIT`, on a suite task; ``None`` on a base task, which has one condition set
+    (a split given for it is refused). A one-line ``ValueError`` for an unknown id or split."""
+    from riser_gym.registration import check_task_id, suite_env_ids
+    from riser_gym.scenarios import SPLITS
+
+    check_task_id(env_id)
+    if split is not None and split not in SPLITS:
+        raise ValueError(f"split must be one of {list(SPLITS)}, got {split!r}")
+    if env_id not in suite_env_ids():
+        if split is not None:
+            raise ValueError(f"{env_id} is a base task (one condition set): a split is a suite task's, got {split!r}")
+        return None
+    return REPORTED_SPLIT if split is None else split
+
+
+def check_training_split(env_kwargs: dict) -> None:
+    """A one-line ``ValueError`` where a training run's task kwargs name the test split: its
+    conditions are held out for the reported numbers."""
+    if isinstance(env_kwargs, dict) and env_kwargs.get("split") == REPORTED_SPLIT:
+        raise ValueError(
+            f"split {REPORTED_SPLIT!r} is held out for the reported numbers (evaluate.py scores it); "
+            "train and select on the training split (drop split from --env-kwargs)"
+        )
 
 
 def test_seeds(episodes: int = TEST_EPISODES) -> list[int]:

@@ -37,6 +37,7 @@ evaluate:
   policies: [adaptive]
   episodes: 8
   seed: 15000
+  split: train
   no_plots: true
 ray:
   cpus_per_trial: 1

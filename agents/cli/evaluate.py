@@ -4,7 +4,9 @@
         --out results/eval
 
 Each policy (a baseline name, a ``train.py`` run directory or an SB3 model zip in one) runs ``--episodes`` episodes
-seeded ``seed, seed + 1, ...`` in one batched env. Prints a table of means with 95%
+seeded ``seed, seed + 1, ...`` in one batched env: by default the protocol's held-out test seeds and, on a suite
+task, its test split (``--split``, riser_gym.protocol); a task that draws nothing at random (the nominal task) runs
+one episode per policy, since every episode of it is the same. Prints a table of means with 95%
 confidence intervals and each policy's score relative to the adaptive law (paired on the
 same seeds); writes ``episodes.csv``, ``summary.json``, ``summary.md`` and the plots
 ``scores.png`` (score bars) and ``traces.png`` (top displacement and forces, first episode).
@@ -21,7 +23,8 @@ import time
 from pathlib import Path
 
 from baselines.registry import BASELINE_NAMES, DEFAULT_POLICIES, REFERENCE  # the standard library only
-from riser_gym.protocol import TEST_EPISODES, TEST_SEED
+from riser_gym.protocol import REPORTED_SPLIT, TEST_EPISODES, TEST_SEED
+from riser_gym.scenarios import SPLITS
 
 
 def parse_args(argv=None) -> argparse.Namespace:
@@ -42,13 +45,26 @@ def parse_args(argv=None) -> argparse.Namespace:
         f"default, with no positional policy either: {' '.join(DEFAULT_POLICIES)}",
     )
     parser.add_argument(
-        "--episodes", type=int, default=TEST_EPISODES, help=f"episodes per policy (default: {TEST_EPISODES})"
+        "--episodes",
+        type=int,
+        default=None,
+        help=f"episodes per policy (default: {TEST_EPISODES}; one on a task that draws nothing at random, such as "
+        "the nominal task, whose episodes are all the same)",
+    )
+    parser.add_argument(
+        "--split",
+        choices=SPLITS,
+        default=None,
+        help=f"a suite task's conditions: {REPORTED_SPLIT} (the default: its held-out conditions, which every "
+        "reported number is scored on) or train (its training conditions, on the same seeds); the base tasks have "
+        "one condition set. Printed in the table's header, recorded in summary.json and episodes.csv",
     )
     parser.add_argument(
         "--seed",
         type=int,
         default=TEST_SEED,
-        help=f"seed of the first episode (default: {TEST_SEED}, the held-out test seeds of riser_gym.protocol)",
+        help=f"seed of the first episode (default: {TEST_SEED}, the held-out test seeds of riser_gym.protocol; "
+        "with the test split of a suite task, the held-out episodes)",
     )
     parser.add_argument("--out", default="runs/eval", help="output directory (default: runs/eval)")
     parser.add_argument(
@@ -118,10 +134,13 @@ def unique_labels(names: list[str]) -> tuple[dict[str, str], list[str]]:
 
 
 def check_arguments(args: argparse.Namespace) -> tuple[dict, list[str], dict, list[str]]:
-    """Every check of the command before any file is opened: ``(env_kwargs, names, labels,
-    notes)``; a one-line error naming the argument otherwise."""
+    """Every check of the command before any file is opened: ``(task_kwargs, names, labels,
+    notes)``, the task's kwargs with the split scored (``args.split`` and ``args.episodes``
+    resolved in place: :func:`riser_gym.protocol.evaluation_split`, :func:`episodes_of`); a
+    one-line error naming the argument otherwise."""
     from agents.cli import parse_env_kwargs
     from agents.factory import POLICY_NAMES, check_env_id, check_task_kwargs, model_files, read_run_config
+    from riser_gym.protocol import evaluation_split
 
     try:
         check_env_id(args.env)
@@ -131,16 +150,19 @@ def check_arguments(args: argparse.Namespace) -> tuple[dict, list[str], dict, li
         env_kwargs = parse_env_kwargs(args.env_kwargs)
     except ValueError as error:
         _fail(str(error))
-    if not 2 <= args.episodes <= MAX_EPISODES:
-        _fail(f"--episodes must be in [2, {MAX_EPISODES}] (two for a confidence interval), got {args.episodes}")
-    if not 0 <= args.seed <= MAX_SEED - args.episodes + 1:
-        _fail(f"--seed must be in [0, {MAX_SEED - args.episodes + 1}] (with {args.episodes} episodes), got {args.seed}")
+    if "split" in env_kwargs:
+        _fail(f"--env-kwargs: the split is --split's (one of {list(SPLITS)}), got split={env_kwargs['split']!r}")
     try:
-        check_task_kwargs(args.env, env_kwargs)
+        args.split = evaluation_split(args.env, args.split)
+    except ValueError as error:
+        _fail(f"--split: {error}")
+    split_kwargs = {} if args.split is None else {"split": args.split}
+    try:
+        check_task_kwargs(args.env, {**env_kwargs, **split_kwargs})
     except ValueError as error:
         _fail(f"--env-kwargs: {error}")
     names = list(dict.fromkeys([*args.policies, REFERENCE]))  # the reference is always scored
-    notes = []
+    notes, scored_kwargs = [], [env_kwargs]
     for name in names:
         if name in POLICY_NAMES:
             continue
@@ -155,22 +177,54 @@ def check_arguments(args: argparse.Namespace) -> tuple[dict, list[str], dict, li
             check_model_file(model_path)
             config = read_run_config(run_dir)
             merged = {**(config.get("env_kwargs") or {}), **env_kwargs}
-            check_task_kwargs(args.env, merged)
+            check_task_kwargs(args.env, {**merged, **split_kwargs})
         except ValueError as error:
             _fail(f"policy {name!r}: {error}")
+        scored_kwargs.append(merged)
         trained = (config["env"], config.get("env_kwargs") or {})
-        if trained != (args.env, merged):
+        if (trained[0], _but_split(trained[1])) != (args.env, _but_split(merged)):  # the test split is the protocol
             notes.append(
                 f"policy {name} was trained on {config['env']} with env kwargs "
                 f"{json.dumps(config.get('env_kwargs') or {}, sort_keys=True)} and is scored on {args.env} with "
                 f"{json.dumps(merged, sort_keys=True)}"
             )
+    args.episodes, note = episodes_of(args, scored_kwargs, split_kwargs)
+    if note:
+        notes.append(note)
     if args.trace is not None:
         unknown = [name for name in args.trace if name not in names]
         if unknown:
             _fail(f"--trace {' '.join(unknown)}: not among --policies {' '.join(names)}")
     labels, renamed = unique_labels(names)
-    return env_kwargs, names, labels, renamed + notes
+    return {**env_kwargs, **split_kwargs}, names, labels, renamed + notes
+
+
+def _but_split(kwargs: dict) -> dict:
+    return {key: value for key, value in kwargs.items() if key != "split"}
+
+
+def episodes_of(args: argparse.Namespace, scored_kwargs: list[dict], split_kwargs: dict) -> tuple[int, str | None]:
+    """``(episodes, note)``: ``--episodes`` checked against its range, or by default
+    :data:`TEST_EPISODES`, and one where no policy's task draws anything at random
+    (:attr:`riser_gym.envs.task.TaskConfig.random_draws`): every episode of it is the same for
+    the deterministic policies evaluated, so a second would repeat the first (and an interval
+    over copies says nothing). One episode is refused on a task that draws (no interval)."""
+    from agents.factory import task_config
+
+    configs = [task_config(args.env, {**kwargs, **split_kwargs}) for kwargs in scored_kwargs]
+    draws = sorted({draw for config in configs for draw in config.random_draws})
+    episodes, note = args.episodes, None
+    if episodes is None:
+        episodes = TEST_EPISODES if draws else 1
+        if not draws:
+            note = f"{args.env} draws nothing at random: every episode is the same, so each policy runs one episode"
+    low = 2 if draws else 1
+    if not low <= episodes <= MAX_EPISODES:
+        why = f"two for an interval: the task draws its {', '.join(draws)}" if draws else "the task draws nothing"
+        _fail(f"--episodes must be in [{low}, {MAX_EPISODES}] ({why}), got {episodes}")
+    if not 0 <= args.seed <= MAX_SEED - episodes + 1:
+        _fail(f"--seed must be in [0, {MAX_SEED - episodes + 1}] (with {episodes} episodes), got {args.seed}")
+    return episodes, note
 
 
 def evaluate(args: argparse.Namespace) -> dict:
@@ -196,7 +250,7 @@ def evaluate(args: argparse.Namespace) -> dict:
             policy, venv = load_policy(name, args.env, args.episodes, env_kwargs)
             metrics, trace = run_episodes(policy, venv, args.seed)
         except Exception as error:  # a model that fails to load: keep what was scored so far
-            write_episodes(out / PARTIAL, results, args.seed, labels)
+            write_episodes(out / PARTIAL, results, args.seed, labels, args.split)
             _fail(
                 f"policy {name!r} failed ({type(error).__name__}: {error}); the {len(results)} policies scored "
                 f"before it are in {out / PARTIAL} (an earlier evaluation in {out} is left as it was)"
@@ -204,14 +258,15 @@ def evaluate(args: argparse.Namespace) -> dict:
         venv.close()
         walls[name] = time.perf_counter() - start
         results[name], traces[name] = metrics, trace
-        write_episodes(out / PARTIAL, results, args.seed, labels)  # as it goes
+        write_episodes(out / PARTIAL, results, args.seed, labels, args.split)  # as it goes
 
     reference = results[REFERENCE]["score"]
     summary = {
         "env": args.env,
+        "split": args.split,
         "episodes": args.episodes,
         "seeds": [args.seed, args.seed + args.episodes - 1],
-        "env_kwargs": env_kwargs,
+        "env_kwargs": _but_split(env_kwargs),
         "policies": {},
     }
     if notes:
@@ -245,7 +300,7 @@ def write_outputs(out: Path, summary: dict, table: str, results: dict, traces: d
         return staged[name]
 
     try:
-        write_episodes(stage(EPISODES), results, args.seed, labels)
+        write_episodes(stage(EPISODES), results, args.seed, labels, args.split)
         stage(SUMMARY_MD).write_text(table + "\n")
         if not args.no_plots:
             chosen = {labels[n]: traces[n] for n in results if args.trace is None or n in args.trace}
@@ -295,8 +350,9 @@ def check_model_file(path: Path) -> None:
         raise ValueError(f"{path} is corrupt (the CRC of {bad} does not match)")
 
 
-def write_episodes(path: Path, results: dict, seed: int, labels: dict | None = None) -> None:
-    """Every scored policy's per-episode metrics as CSV (written atomically)."""
+def write_episodes(path: Path, results: dict, seed: int, labels: dict | None = None, split: str | None = None) -> None:
+    """Every scored policy's per-episode metrics as CSV (written atomically); with a suite task's
+    ``split``, a last column names it on every row (a base task's file has none)."""
     import io
 
     from agents.checkpoints import atomic_write_text
@@ -304,11 +360,12 @@ def write_episodes(path: Path, results: dict, seed: int, labels: dict | None = N
 
     buffer = io.StringIO()
     writer = csv.writer(buffer)
-    writer.writerow(["policy", "seed", *METRICS])
+    split_column = [] if split is None else [split]
+    writer.writerow(["policy", "seed", *METRICS, *(["split"] if split_column else [])])
     for name, metrics in results.items():
         for k in range(len(metrics["score"])):
             label = labels[name] if labels else _label(name)
-            writer.writerow([label, seed + k, *(f"{metrics[m][k]:.8g}" for m in METRICS)])
+            writer.writerow([label, seed + k, *(f"{metrics[m][k]:.8g}" for m in METRICS), *split_column])
     atomic_write_text(path, buffer.getvalue())
 
 
@@ -319,9 +376,15 @@ def markdown_table(summary: dict) -> str:
         "| policy | score (lower is better) | vs adaptive | RMS disp. [m] | max disp. [m] | max top angle [deg] "
         "| control energy [N²s] | chattering [N/s] | diverged |"
     )
+    split = summary.get("split")
+    first, last = summary["seeds"]
+    where = f"Env `{summary['env']}`" + (f", {split} split" if split else "")
+    if summary["episodes"] == 1:  # a task that draws nothing at random: the one episode is every episode
+        episodes = f"1 episode, seed {first} (the task draws nothing at random: every episode is the same)."
+    else:
+        episodes = f"{summary['episodes']} episodes, seeds {first}-{last}; mean ± 95% CI half-width."
     lines = [
-        f"Env `{summary['env']}`, {summary['episodes']} episodes, seeds {summary['seeds'][0]}-{summary['seeds'][1]}; "
-        "mean ± 95% CI half-width.",
+        f"{where}, {episodes}",
         "",
         header,
         "|" + "---|" * 9,
@@ -340,13 +403,14 @@ def markdown_table(summary: dict) -> str:
 
 def plot(summary: dict, traces: dict, scores_path: Path, traces_path: Path) -> None:
     import matplotlib
+    import numpy as np
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     names = list(summary["policies"])
     means = [summary["policies"][n]["score"]["mean"] for n in names]
-    errors = [summary["policies"][n]["score"]["ci95"] for n in names]
+    errors = [np.nan_to_num(summary["policies"][n]["score"]["ci95"]) for n in names]  # NaN: one episode
     fig, ax = plt.subplots(figsize=(1.2 * len(names) + 3, 3.5), dpi=100)
     ax.bar(
         names,
@@ -356,7 +420,9 @@ def plot(summary: dict, traces: dict, scores_path: Path, traces_path: Path) -> N
         color=["tab:orange" if n == REFERENCE else "tab:blue" for n in names],
     )
     ax.set_ylabel("episode cost (lower is better)")
-    ax.set_title(f"{summary['env']}: {summary['episodes']} episodes, 95% CI")
+    split = f" ({summary['split']} split)" if summary.get("split") else ""
+    interval = ", 95% CI" if summary["episodes"] > 1 else ""
+    ax.set_title(f"{summary['env']}{split}: {summary['episodes']} episodes{interval}")
     ax.tick_params(axis="x", rotation=20)
     fig.tight_layout()
     fig.savefig(scores_path, format="png")

@@ -182,7 +182,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-recipe: none, SB3's hyperparameters (default: the recipe's settings and hyperparameters, "
         "the --timesteps budget)",
     )
-    parser.add_argument("--env-kwargs", default="{}", help="JSON dict of env keyword arguments")
+    parser.add_argument(
+        "--env-kwargs",
+        default="{}",
+        help="JSON dict of env keyword arguments (a suite task trains on its training split: split 'test' is "
+        "refused, it is held out for evaluate.py)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     parser.add_argument(
         "--force",

@@ -32,7 +32,7 @@ TRAIN_KEYS = {
     "checkpoint_freq",
     "env_kwargs",
 }
-EVALUATE_KEYS = {"policies", "episodes", "seed", "env_kwargs", "no_plots"}
+EVALUATE_KEYS = {"policies", "episodes", "seed", "split", "env_kwargs", "no_plots"}
 RAY_KEYS = {"cpus_per_trial", "max_retries"}
 SPEC_KEYS = {"name", "out", "grid", "train", "evaluate", "ray", "search", "tuned"}
 SEARCH_KEYS = {"space", "num_samples", "seed", "metric"}

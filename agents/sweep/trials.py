@@ -11,7 +11,7 @@ from pathlib import Path
 from agents.rundir import PARTIAL_EVALUATION_DIR, TRIAL_RECORD
 from agents.sweep.spec import SpecError, check_name
 from baselines.registry import DEFAULT_POLICIES
-from riser_gym.protocol import TEST_EPISODES, TEST_SEED
+from riser_gym.protocol import REPORTED_SPLIT, TEST_EPISODES, TEST_SEED, evaluation_split
 
 
 def _format_value(value) -> str:
@@ -118,6 +118,8 @@ def evaluate_argv(trial: dict) -> list[str]:
         "--env-kwargs",
         json.dumps(ev["env_kwargs"], sort_keys=True),
     ]
+    if ev.get("split") is not None:  # else evaluate.py's default: a suite task's test split
+        argv += ["--split", ev["split"]]
     return [*argv, "--no-plots"] if ev["no_plots"] else argv
 
 
@@ -165,6 +167,19 @@ def _validate_evaluate(trial: dict) -> None:
         raise SpecError(
             f"trial {name}: evaluate.seed must be an integer in [0, {MAX_SEED - episodes + 1}], got {seed!r}"
         )
+    try:
+        split = evaluation_split(trial["train"]["env"], ev.get("split"))
+    except ValueError as error:
+        raise SpecError(f"trial {name}: evaluate.split: {error}") from None
+    if (
+        split == REPORTED_SPLIT and seed < TEST_SEED
+    ):  # a sweep on validation seeds selects: never on held-out conditions
+        raise SpecError(
+            f"trial {name}: evaluate.seed {seed} is not a test seed ({TEST_SEED}+), and selection runs on the "
+            f"training split: set evaluate.split: train (the {REPORTED_SPLIT} split is held out with the test seeds)"
+        )
+    if "split" in ev["env_kwargs"]:
+        raise SpecError(f"trial {name}: evaluate.env_kwargs: the split is evaluate.split's, got {ev['env_kwargs']}")
     if not isinstance(ev["no_plots"], bool):
         raise SpecError(f"trial {name}: evaluate.no_plots must be true or false, got {ev['no_plots']!r}")
     try:
@@ -244,7 +259,8 @@ def make_trial(spec: dict, params: dict, sweep_out: Path, tuned: dict | None = N
     name = check_name("trial name", name or trial_name(params))
     ev = {"policies": list(DEFAULT_POLICIES), "episodes": TEST_EPISODES, "seed": TEST_SEED, "no_plots": False}
     ev.update(spec.get("evaluate", {}))
-    ev.setdefault("env_kwargs", train.get("env_kwargs", {}))  # the agent's own task, for a fair comparison
+    # the agent's own task, for a fair comparison, on the split evaluate.py scores (evaluate.split)
+    ev.setdefault("env_kwargs", {k: v for k, v in train.get("env_kwargs", {}).items() if k != "split"})
     return {
         "name": name,
         "dir": str(sweep_out / name),

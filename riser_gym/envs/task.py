@@ -292,6 +292,22 @@ class TaskConfig:
             object.__setattr__(self, name, value)
 
     @property
+    def random_draws(self) -> tuple[str, ...]:
+        """The task's random draws, by their kwargs: the plant (``domain_randomization``), the
+        sensor noise, each scenario that draws per episode or per step (``viv``, ``heave``,
+        ``sensor_faults``; the actuator draws nothing). Empty: every episode is the same for a
+        deterministic policy, whatever its seed (tested against the env's generators)."""
+        drawn = {
+            "domain_randomization": self.domain_randomization,
+            "displacement_noise": self.displacement_noise > 0,
+            "slope_noise": self.slope_noise > 0,
+            "viv": self.viv is not None,
+            "heave": self.heave is not None,
+            "sensor_faults": self.sensor_faults is not None,
+        }
+        return tuple(name for name, draws in drawn.items() if draws)
+
+    @property
     def horizon(self) -> int:
         """The episode length [steps] a crash is charged to (``horizon_steps``)."""
         return self.horizon_steps or DEFAULT_EPISODE_STEPS

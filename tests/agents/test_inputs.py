@@ -294,7 +294,7 @@ def test_5_extreme_env_kwargs_are_refused_at_construction_naming_the_parameter(k
     from riser_gym.envs.sb3 import make_sb3_vec_env
 
     with pytest.raises(ValueError) as error:
-        make_sb3_vec_env("RiserVessel3DRandom-v1", 1, **kwargs)  # every kwarg reaches the task here
+        make_sb3_vec_env("RiserVessel3D-v1", 1, **kwargs)  # every kwarg reaches the task (the id fixes none)
     assert message in str(error.value)
 
 
@@ -417,7 +417,7 @@ def test_6_bad_seeds_and_kwargs_fail_before_an_earlier_evaluation_is_touched(tmp
     for bad, message in (
         (["--seed", "-1"], "--seed must be in [0, "),
         (["--seed", str(2**32)], "--seed must be in [0, "),
-        (["--episodes", "100000"], "--episodes must be in [2, 10000]"),
+        (["--episodes", "100000"], "--episodes must be in [1, 10000] (the task draws nothing)"),
         (["--env-kwargs", '{"control_dt": 1e300}'], "--env-kwargs: control_dt must be a finite number in"),
         (["--env-kwargs", "{nope"], "--env-kwargs must be a JSON object"),
         (["--env-kwargs", "[1]"], "--env-kwargs must be a JSON object"),
