@@ -79,6 +79,12 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     manifest = load()
     if args.train:
+        if args.train not in manifest.families:  # one line, as the CLIs answer
+            parser.exit(
+                2,
+                f"results.reproduce: error: --train must be one of {', '.join(manifest.families)}; "
+                f"got {args.train!r}\n",
+            )
         print("\n".join(train_commands(manifest, args.train)))
         return
     if not args.no_evaluate:

@@ -193,6 +193,7 @@ def test_a_sweep_evaluates_the_split_evaluate_py_does_and_selects_on_the_trainin
         ("results.paired", ["RiserVIVEasy-v1", "lqg", "pd", "--split", "train"], "no committed episodes on the train"),
         ("results.suite", ["--no-evaluate", "--only", "RiserBogus-v1"], "--only: not suite tasks"),
         ("results.suite", ["--no-evaluate", "--policies", "nosuch"], "--policies: ['nosuch'] are neither"),
+        ("results.reproduce", ["--train", "nosuch"], "--train must be one of ppo_scratch"),
     ],
 )
 def test_the_results_commands_answer_a_bad_task_policy_or_split_in_one_line(capsys, module, argv, message):
