@@ -13,4 +13,25 @@ def pytest_report_header(config) -> list[str]:
     import numba
     import numpy
 
-    return [f"numpy {numpy.__version__}, numba {numba.__version__}, gymnasium {gymnasium.__version__}"]
+    return [
+        f"numpy {numpy.__version__}, numba {numba.__version__}, gymnasium {gymnasium.__version__}",
+        _cpu_paths(),
+    ]
+
+
+def _cpu_paths() -> str:
+    """The CPU paths each library's floating-point programs take (the cross-backend tolerances
+    are measured on two: tests/limits.py)."""
+    import importlib.util
+
+    import numba
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    simd = [name for name in __cpu_dispatch__ if __cpu_features__.get(name)]
+    torch = "no torch"
+    if importlib.util.find_spec("torch") is not None:
+        import torch as torch_module
+
+        torch = f"torch {torch_module.backends.cpu.get_cpu_capability()} kernels"
+    numba_cpu = numba.config.CPU_NAME or "the host CPU"
+    return f"numba for {numba_cpu}, {torch}, numpy SIMD {' '.join(simd) if simd else 'off'}"

@@ -14,9 +14,15 @@ from agents import apg
 from agents.cli import evaluate
 from riser_gym import registered_kwargs, torch_backend
 from riser_gym.envs import RiserVesselVectorEnv
+from tests.limits import EVALUATION_RTOL, FLOAT32_ULP, assert_observations_agree, assert_programs_agree, drift
 
 #: Sensor noise off: the torch task's and the env's samples compare without the generators' noise.
 NO_NOISE = {"displacement_noise": 0.0, "slope_noise": 0.0}
+#: The simulator each suite task steps, as tests/limits.py's DRIFT names it (the actuator's
+#: thrusters act outside the simulator, on the random plant).
+DRIFT_SCENARIO = {"RiserActuatorHard-v1": "random", "RiserVIVHard-v1": "viv", "RiserHeaveHard-v1": "heave"}
+#: The wake state's rows, as DRIFT names them.
+WAKE_ROWS = ("wake_variable", "wake_rate", "wake_acceleration")
 
 
 def noise_free_vec(env_id: str, num_envs: int, noise: dict | None = NO_NOISE) -> RiserVesselVectorEnv:
@@ -25,8 +31,12 @@ def noise_free_vec(env_id: str, num_envs: int, noise: dict | None = NO_NOISE) ->
     return RiserVesselVectorEnv(num_envs=num_envs, **{**registered_kwargs(env_id), **(noise or {})})
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("env_id", ["RiserVessel3D-v1", "RiserVessel3DRandom-v1"])
 def test_the_torch_task_observes_and_costs_as_the_env(env_id):
+    """On the env's own state, torch's observation and cost are the env's numpy ones: one
+    evaluation each, no steps carried (tests/limits.py: the float32 observation's rounding, one
+    evaluation's rounding of the cost)."""
     vec = noise_free_vec(env_id, 3)
     obs, _ = vec.reset(seed=4)
     task = apg.TorchTask(vec)
@@ -39,44 +49,64 @@ def test_the_torch_task_observes_and_costs_as_the_env(env_id):
         x = torch_backend.state_of(vec.unwrapped.task.sim)["x"]
         sample = task.sample(x, None)
         a = torch.as_tensor(action.astype(np.float32), dtype=torch.float64)
-        np.testing.assert_allclose(task.observe(sample, previous).numpy(), obs, rtol=1e-5, atol=1e-6)
-        np.testing.assert_allclose(task.cost(x, a, previous_action).numpy(), -reward, rtol=1e-9)
+        assert_observations_agree(task.observe(sample, previous).numpy(), obs)
+        np.testing.assert_allclose(task.cost(x, a, previous_action).numpy(), -reward, rtol=EVALUATION_RTOL)
         previous, previous_action = sample, a
 
 
-@pytest.mark.parametrize("env_id", ["RiserActuatorHard-v1", "RiserVIVHard-v1", "RiserHeaveHard-v1"])
+@pytest.mark.cross_backend
+@pytest.mark.parametrize("env_id", list(DRIFT_SCENARIO))
 def test_the_torch_task_steps_the_suite_scenarios_as_the_env(env_id):
     """Through the thrusters (delay, saturation, rate limit, lag), the wake oscillators and the
-    heaved tension, the torch task's rollout is the env's: state, applied force, observation, cost."""
+    heaved tension, the torch task's rollout is the env's: state, applied force, observation, cost.
+
+    The torch task and the env's numba kernel are two floating-point programs, so the states are
+    held to tests/limits.py's measured drift at each period's step count (each wake row to its own
+    scale: the coupling acceleration is near zero at some nodes, where a relative test per value
+    measures nothing but that). The applied force is one evaluation per period of the same
+    thruster arithmetic on the same commands, its lag a contraction that does not accumulate
+    rounding. The observation is the env's float32. The cost is a sum of squares of the states
+    (and of the same commands): its relative parting is one evaluation's plus twice the states'."""
     vec = noise_free_vec(env_id, 3)
     vec.reset(seed=4)
     task = apg.TorchTask(vec)
     sim = vec.unwrapped.task.sim
     state = torch_backend.state_of(sim)
     previous, previous_action = task.sample(state["x"], None), None
+    scenario, steps_per_period = DRIFT_SCENARIO[env_id], sim.steps_for(vec.unwrapped.task.config.control_dt)
+    force_atol = EVALUATION_RTOL * float(task.force_limits.max())  # for the forces near zero
     rng = np.random.default_rng(0)
-    for _ in range(30):  # past the hard actuator's 1 s delay: the delayed commands arrive
+    for period in range(1, 31):  # past the hard actuator's 1 s delay: the delayed commands arrive
         action = rng.uniform(-0.5, 0.5, (3, 3)).astype(np.float32)
         a = torch.as_tensor(action, dtype=torch.float64)
         force = task.applied_force(a)
         state = task.advance(state, force)
         obs, reward, _, _, info = vec.step(action)
-        np.testing.assert_allclose(force.numpy(), info["force"], rtol=1e-12, atol=1e-6)
-        np.testing.assert_allclose(state["x"].numpy(), sim._x, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(force.numpy(), info["force"], rtol=EVALUATION_RTOL, atol=force_atol)
+        n_steps = period * steps_per_period
+        assert_programs_agree(state["x"].numpy(), sim._x, n_steps, "displacement", scenario)
         sample = task.sample(state["x"], None)
-        np.testing.assert_allclose(task.observe(sample, previous).numpy(), obs, rtol=1e-5, atol=1e-6)
-        np.testing.assert_allclose(task.cost(state["x"], a, previous_action).numpy(), -reward, rtol=1e-9)
+        assert_observations_agree(task.observe(sample, previous).numpy(), obs)
+        cost_rtol = EVALUATION_RTOL + 2 * drift("displacement", n_steps, scenario)
+        np.testing.assert_allclose(task.cost(state["x"], a, previous_action).numpy(), -reward, rtol=cost_rtol)
         previous, previous_action = sample, a
     if task.actuator is not None:  # the delay and limits acted: the applied force is not the command
         assert not np.allclose(force.numpy(), (a * task.force_limits).numpy())
     if task.wake:
-        np.testing.assert_allclose(state["wake"].numpy(), sim._wake, rtol=1e-9, atol=1e-12)
+        for row, field in enumerate(WAKE_ROWS):
+            assert_programs_agree(state["wake"][:, row].numpy(), sim._wake[:, row], n_steps, field, scenario)
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("noise", [0.0, None])
 def test_the_torch_task_draws_the_sensor_faults_as_the_env(noise):
     """With the env's generators, the torch task's samples are the env's: dropouts held, the
-    biases and outliers added, the validity mask observed (noise-free, then with the task's noise)."""
+    biases and outliers added, the validity mask observed (noise-free, then with the task's noise).
+
+    Torch's observation of the env's state is the env's float32 one, but for the previous sample:
+    read back from the float32 observation (half an ulp of the samples' largest), it enters the
+    rates divided by the period, scaled by the rates' inverse scale over the samples': that gain
+    times the read-back error is added to the observation's tolerance."""
     vec = noise_free_vec("RiserSensorFaultsHard-v1", 3, None if noise is None else dict.fromkeys(NO_NOISE, noise))
     obs, _ = vec.reset(seed=2)
     task = apg.TorchTask(vec)
@@ -84,13 +114,16 @@ def test_the_torch_task_draws_the_sensor_faults_as_the_env(noise):
     assert task.observation_size == 18
     # the reset sample, as the env took it (no fault at a reset): read back from its observation
     previous = torch.as_tensor(obs[:, :6], dtype=torch.float64) / task.inverse_scales[:6]
+    scales = task.inverse_scales.numpy()
+    gain = float((scales[6:12] / (scales[:6] * vec.unwrapped.task.config.control_dt)).max())
     held = 0
     rng = np.random.default_rng(0)
     for _ in range(60):
+        readback = 0.5 * FLOAT32_ULP * float(np.abs(obs[:, :6]).max())  # the previous sample's, from this obs
         action = rng.uniform(-0.3, 0.3, (3, 3)).astype(np.float32)
         obs, *_ = vec.step(action)
         sample = task.sample(torch_backend.state_of(sim)["x"], None, previous)
-        np.testing.assert_allclose(task.observe(sample, previous).numpy(), obs, rtol=1e-5, atol=1e-5)
+        assert_observations_agree(task.observe(sample, previous).numpy(), obs, readback=gain * readback)
         held += int((obs[:, 12:] == 0).sum())
         previous = torch.as_tensor(obs[:, :6], dtype=torch.float64) / task.inverse_scales[:6]  # float32 rounding
     assert held > 0  # dropouts happened and were held
@@ -177,10 +210,12 @@ def test_the_residual_form_starts_at_the_adaptive_law_and_learns_a_correction(tm
     assert apg.APGPolicy.load(out, venv).alpha == 0.5
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("env_id", ["RiserVessel3D-v1", "RiserVessel3DRandom-v1"])
 def test_the_torch_pd_law_is_the_pd_controller(env_id):
     """apg.pd_action (differentiated through in the residual on PD) equals PDController.predict
-    (float32 actions), saturation included, and has a gradient in the observation."""
+    (float32 actions, so to one float32 ulp of the limit 1), saturation included, and has a
+    gradient in the observation."""
     from baselines.classical import PDController
 
     vec = gym.make_vec(env_id, num_envs=8)
@@ -190,7 +225,7 @@ def test_the_torch_pd_law_is_the_pd_controller(env_id):
     observation = torch.as_tensor(obs, dtype=torch.float64).requires_grad_()
     action = apg.pd_action(law, observation)
     assert np.abs(expected).max() == 1.0 and (np.abs(expected) < 1).any()  # both regimes seen
-    np.testing.assert_allclose(action.detach().numpy(), expected, atol=1e-6)
+    np.testing.assert_allclose(action.detach().numpy(), expected, rtol=0, atol=FLOAT32_ULP)  # |action| <= 1
     action.sum().backward()
     assert observation.grad[:, [0, 1, 2, 6, 7, 8]].abs().sum() > 0 and observation.grad[:, 3:6].eq(0).all()
 

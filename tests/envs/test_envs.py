@@ -157,10 +157,15 @@ MODES = [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP, AutoresetMode.DISABLE
 
 
 @pytest.mark.parametrize("mode", MODES, ids=lambda m: m.value)
-@pytest.mark.parametrize(("env_id", "num_envs"), [(i, 3) for i in ENV_IDS] + [("RiserVessel3DRandom-v1", 9)])
+@pytest.mark.parametrize(
+    ("env_id", "num_envs"),
+    [(i, 3) for i in ENV_IDS] + [pytest.param("RiserVessel3DRandom-v1", 9, marks=pytest.mark.cross_backend)],
+)
 def test_vector_env_matches_sync_vector_env_across_autoresets(env_id, num_envs, mode):
     # a low displacement limit makes some random episodes (of top offsets up to 10 m) terminate,
-    # the time limit truncates the rest; 9 envs run the simulator's multi-threaded kernel
+    # the time limit truncates the rest; 9 envs run the simulator's multi-threaded kernel, another
+    # compiled function than the single envs' serial one, but the same arithmetic in the same
+    # order (no fast-math, no FMA contraction): bit for bit on any CPU, so checked on two
     random_task = env_id == "RiserVessel3DRandom-v1"
     kwargs = dict(max_episode_steps=4, displacement_limit=9.0 if random_task else 50.0)
     native = gym.make_vec(env_id, num_envs=num_envs, autoreset_mode=mode, **kwargs)  # a kwarg: a custom env

@@ -15,6 +15,7 @@ from riser_gym import RiserParams, RiserSimulator, reference
 from riser_gym.heave import LEVELS, HeaveTension, TensionerHeave, wave_spectrum
 from riser_gym.modes import transverse_frequencies, transverse_mode_shape
 from riser_gym.wake import WakeOscillator
+from tests.limits import assert_programs_agree
 
 UNDAMPED = RiserParams(c=0.0, d_a=0.0)
 
@@ -154,8 +155,13 @@ def _heave_batch(backend: str) -> RiserSimulator:
     return sim
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("backend", ["numpy", "torch"])
 def test_backends_agree_with_the_heave_on(backend):
+    """With the heaved tension (and a wake in one env) the states part by no more than two
+    programs' rounding over 1000 steps (tests/limits.py's ``heave`` and ``viv`` drifts). The
+    tension is one evaluation of the heave's sines at the same time, no steps carried: a few ulps
+    of each ``sin`` (numba's libm, numpy's SIMD loops, torch's), so 1e-12 (4500 eps) holds it."""
     if backend == "torch":
         pytest.importorskip("torch")
     numba_sim, other = _heave_batch("numba"), _heave_batch(backend)
@@ -165,9 +171,9 @@ def test_backends_agree_with_the_heave_on(backend):
         numba_sim.advance(force, 0.1)
         other.advance(force, 0.1)
     assert np.ptp(numba_sim.tension()[:2]) > 0
-    scale = np.abs(numba_sim.displacement).max()
-    np.testing.assert_allclose(other.displacement, numba_sim.displacement, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(other.velocity, numba_sim.velocity, rtol=0, atol=1e-10 * max(1.0, scale))
+    n_steps = numba_sim.steps_for(5.0)
+    for field in ("displacement", "velocity"):
+        assert_programs_agree(getattr(other, field), getattr(numba_sim, field), n_steps, field, "heave", "viv")
     np.testing.assert_allclose(other.tension(), numba_sim.tension(), rtol=1e-12)
 
 

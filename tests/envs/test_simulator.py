@@ -17,6 +17,7 @@ from riser_gym import (
     stable_dt,
 )
 from riser_gym.modes import axial_frequencies, axial_mode_shape, transverse_frequencies, transverse_mode_shape
+from tests.limits import assert_programs_agree
 
 UNDAMPED = RiserParams(c=0.0, d_a=0.0)
 
@@ -209,8 +210,12 @@ def _mixed_batch_setup(num_envs: int):
     return params, loads, vessels, forces
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("num_envs", [3, 9])  # 9 runs the multi-threaded kernel
 def test_batch_equals_envs_run_one_by_one(num_envs):
+    """Bit for bit, the multi-threaded kernel too: it is another compiled function but the same
+    arithmetic in the same order (each env's loop is the one cached ``_advance_env``, compiled
+    without fast-math, so LLVM may neither reorder nor fuse into FMAs), on any CPU."""
     params, loads, vessels, forces = _mixed_batch_setup(num_envs)
     batch = RiserSimulator(params, num_envs=num_envs, vessel_disturbance=vessels, distributed_load=loads)
     singles = [
@@ -226,7 +231,10 @@ def test_batch_equals_envs_run_one_by_one(num_envs):
         assert batch.t[k] == sim.t[0]
 
 
+@pytest.mark.cross_backend
 def test_numba_kernel_matches_numpy_reference():
+    """The kernel's and the reference's states part by no more than two programs' rounding over
+    500 steps (random plants and currents: tests/limits.py's ``random`` drift)."""
     params, loads, vessels, forces = _mixed_batch_setup(4)
     kwargs = dict(num_envs=4, vessel_disturbance=vessels, distributed_load=loads)
     fast = RiserSimulator(params, backend="numba", **kwargs)
@@ -234,9 +242,9 @@ def test_numba_kernel_matches_numpy_reference():
     for _ in range(10):
         fast.advance(forces, 0.5)
         slow.advance(forces, 0.5)
-    scale = np.max(np.abs(slow.displacement))
-    np.testing.assert_allclose(fast.displacement, slow.displacement, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(fast.velocity, slow.velocity, rtol=0, atol=1e-10 * np.max(np.abs(slow.velocity)))
+    n_steps = fast.steps_for(5.0)
+    assert_programs_agree(fast.displacement, slow.displacement, n_steps, "displacement", "random")
+    assert_programs_agree(fast.velocity, slow.velocity, n_steps, "velocity", "random")
     np.testing.assert_array_equal(fast.t, slow.t)
 
 

@@ -17,6 +17,7 @@ from riser_gym import (  # noqa: E402
     torch_backend,  # noqa: E402
 )
 from riser_gym import _layout as L  # noqa: E402
+from tests.limits import assert_programs_agree  # noqa: E402
 
 
 def _nominal(num_envs: int) -> RiserSimulator:
@@ -31,8 +32,11 @@ def _random(num_envs: int) -> RiserSimulator:
     return vec.unwrapped.task.sim
 
 
-@pytest.mark.parametrize("make", [_nominal, _random], ids=["nominal", "random"])
-def test_torch_equals_numba_over_10_s(make):
+@pytest.mark.cross_backend
+@pytest.mark.parametrize(("make", "scenario"), [(_nominal, "nominal"), (_random, "random")], ids=["nominal", "random"])
+def test_torch_equals_numba_over_10_s(make, scenario):
+    """Torch's and numba's states part by no more than the two programs' rounding over 1000 steps
+    (tests/limits.py's measured drift); the clock, integer steps times dt, is exact."""
     numba_sim = make(16)
     torch_sim = copy.deepcopy(numba_sim)
     torch_sim.backend = "torch"
@@ -41,10 +45,10 @@ def test_torch_equals_numba_over_10_s(make):
         force = rng.uniform(-1, 1, (16, 3)) * np.array([1e6, 1e6, 2e5])
         numba_sim.advance(force, 0.1)
         torch_sim.advance(force, 0.1)
-    scale = np.abs(numba_sim.displacement).max()
-    assert scale > 1.0  # the riser moved
-    np.testing.assert_allclose(torch_sim.displacement, numba_sim.displacement, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(torch_sim.velocity, numba_sim.velocity, rtol=0, atol=1e-10 * max(1.0, scale))
+    assert np.abs(numba_sim.displacement).max() > 1.0  # the riser moved
+    n_steps = numba_sim.steps_for(10.0)
+    assert_programs_agree(torch_sim.displacement, numba_sim.displacement, n_steps, "displacement", scenario)
+    assert_programs_agree(torch_sim.velocity, numba_sim.velocity, n_steps, "velocity", scenario)
     np.testing.assert_array_equal(torch_sim.t, numba_sim.t)
 
 
@@ -108,7 +112,11 @@ def test_energy_is_conserved_without_damping_or_forcing():
     assert drift < 1e-5, drift
 
 
+@pytest.mark.cross_backend
 def test_the_gpu_path():
+    """CUDA's program is held to the drift measured between the CPU programs: it was not among
+    them (no CUDA device where DRIFT was measured), its ``sin`` and summation orders are other
+    roundings of the same kind, within the margin."""
     if not torch.cuda.is_available():
         pytest.skip("no CUDA device on this machine: the cuda path is not exercised here")
     sim, gpu = _nominal(4), _nominal(4)
@@ -116,7 +124,7 @@ def test_the_gpu_path():
     for _ in range(10):
         sim.advance(np.full(3, 1e5), 0.1)
         gpu.advance(np.full(3, 1e5), 0.1)
-    np.testing.assert_allclose(gpu.displacement, sim.displacement, rtol=0, atol=1e-9)
+    assert_programs_agree(gpu.displacement, sim.displacement, sim.steps_for(1.0), "displacement", "nominal")
 
 
 def test_bad_backend_is_refused_and_the_env_package_does_not_import_torch():

@@ -21,6 +21,7 @@ from riser_gym.wake import (
     linear_lock_in_band,
     tuned_amplitude,
 )
+from tests.limits import assert_programs_agree
 
 
 # ---------------------------------------------------------------- (a) the uncoupled wake
@@ -141,8 +142,11 @@ def _wake_batch(backend: str) -> RiserSimulator:
     return sim
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("backend", ["numpy", "torch"])
 def test_backends_agree_with_the_wake_on(backend):
+    """With the wakes grown, the riser's and the wake's states part by no more than two programs'
+    rounding over 500 steps (tests/limits.py's ``viv`` drift, each wake row to its own scale)."""
     if backend == "torch":
         pytest.importorskip("torch")
     numba_sim = _wake_batch("numba")
@@ -153,11 +157,9 @@ def test_backends_agree_with_the_wake_on(backend):
         numba_sim.advance(force, 0.1)
         other.advance(force, 0.1)
     assert np.abs(numba_sim.wake_variable[:3]).max() > 1.0  # the wakes grew
-    scale = np.abs(numba_sim.displacement).max()
-    np.testing.assert_allclose(other.displacement, numba_sim.displacement, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(other.velocity, numba_sim.velocity, rtol=0, atol=1e-10 * max(1.0, scale))
-    np.testing.assert_allclose(other.wake_variable, numba_sim.wake_variable, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(other.wake_rate, numba_sim.wake_rate, rtol=0, atol=1e-9)
+    n_steps = numba_sim.steps_for(5.0)
+    for field in ("displacement", "velocity", "wake_variable", "wake_rate"):
+        assert_programs_agree(getattr(other, field), getattr(numba_sim, field), n_steps, field, "viv")
 
 
 def test_copied_simulator_keeps_the_wake():
