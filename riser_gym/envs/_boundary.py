@@ -10,6 +10,8 @@ and in a fixed order, so a batch gives bit-for-bit the numbers of single envs.
 
 from __future__ import annotations
 
+import math
+
 import numba
 
 
@@ -19,6 +21,21 @@ def _scaled(value, inverse_scale, bound):
     if scaled != scaled:  # NaN (a non-finite state): 0, inside the space
         return 0.0
     return min(max(scaled, -bound), bound)
+
+
+@numba.njit(cache=True)
+def command(action, limits, clipped, force):
+    """``clipped = clip(action, -1, 1)`` and ``force = clipped * limits`` (per axis) of an
+    ``(n, 3)`` action; ``False`` (the outputs unfinished) where an entry is not finite."""
+    for e in range(action.shape[0]):
+        for axis in range(3):
+            value = action[e, axis]
+            if not math.isfinite(value):
+                return False
+            value = min(max(value, -1.0), 1.0)
+            clipped[e, axis] = value
+            force[e, axis] = value * limits[axis]
+    return True
 
 
 @numba.njit(cache=True)

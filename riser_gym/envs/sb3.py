@@ -68,7 +68,7 @@ class RiserVesselSB3VecEnv(VecEnv):
         if any(o != self._options[0] for o in self._options):
             raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
         obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
-        self.reset_infos = _info_list(info, range(self.num_envs))
+        self.reset_infos = _info_list(info)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -83,16 +83,13 @@ class RiserVesselSB3VecEnv(VecEnv):
         """SB3's step result of the task's batched one: the envs that ended are reset, their
         last observation and the time-limit flag in their infos."""
         dones = terminated | truncated
-        infos = _info_list(info, range(self.num_envs))
-        time_limit = truncated & ~terminated
-        for e in range(self.num_envs):
-            infos[e]["TimeLimit.truncated"] = bool(time_limit[e])
+        infos = _step_infos(_info_columns(info) + [(truncated & ~terminated).tolist()])
         if dones.any():
             ids = np.flatnonzero(dones)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
-            for row, e in enumerate(ids):
+            for e, reset_info_e in zip(ids.tolist(), _info_list(reset_info), strict=True):
                 infos[e]["terminal_observation"] = obs[e].copy()
-                self.reset_infos[e] = _info_list(reset_info, [row])[0]
+                self.reset_infos[e] = reset_info_e
             obs[ids] = reset_obs
         return obs, reward.astype(np.float32), dones, infos
 
@@ -137,18 +134,39 @@ class RiserVesselSB3VecEnv(VecEnv):
         self.__dict__.update(state)
 
 
-#: Info entries that are ``(3,)`` arrays per env.
+#: Info entries that are ``(3,)`` arrays per env; the others are plain Python numbers.
 _VECTOR_KEYS = ("top_displacement", "top_slope", "force")
+#: The keys of an env's info dict, in order: the numbers, then the arrays.
+_INFO_NAMES = (*(key for key in INFO_KEYS if key not in _VECTOR_KEYS), *_VECTOR_KEYS)
 
 
-def _info_list(info: dict, rows) -> list[dict]:
+def _info_columns(info: dict) -> list[list]:
+    """The task's batched info as one list per key of :data:`_INFO_NAMES`, one entry per env:
+    plain Python numbers, and ``(3,)`` rows of fresh arrays for :data:`_VECTOR_KEYS`."""
+    columns = [info[key].tolist() for key in _INFO_NAMES[: -len(_VECTOR_KEYS)]]
+    return columns + [list(info[key].copy()) for key in _VECTOR_KEYS]
+
+
+def _dicts_of_columns(names: tuple[str, ...]):
+    """A function of one list per name to one dict per env, keyed ``names`` in order. Built as a
+    dict display, which CPython fills in one go: about half the time of ``dict(zip(...))``, for
+    the 64 dicts a step of 64 envs builds."""
+    values = ", ".join(f"v{i}" for i in range(len(names)))
+    display = ", ".join(f"{name!r}: v{i}" for i, name in enumerate(names))
+    namespace: dict = {}
+    exec(f"def dicts(columns):\n    return [{{{display}}} for {values} in zip(*columns, strict=True)]", namespace)
+    return namespace["dicts"]
+
+
+#: Per-env info dicts of a step (the task's entries and ``"TimeLimit.truncated"``).
+_step_infos = _dicts_of_columns((*_INFO_NAMES, "TimeLimit.truncated"))
+_reset_infos = _dicts_of_columns(_INFO_NAMES)
+
+
+def _info_list(info: dict) -> list[dict]:
     """Per-env info dicts (plain Python values, ``(3,)`` arrays for :data:`_VECTOR_KEYS`) from
     the task's batched info."""
-    rows = list(rows)
-    names = [key for key in INFO_KEYS if key not in _VECTOR_KEYS] + list(_VECTOR_KEYS)
-    columns = [info[key][rows].tolist() for key in INFO_KEYS if key not in _VECTOR_KEYS]
-    columns += [list(info[key][rows]) for key in _VECTOR_KEYS]  # rows of fresh arrays
-    return [dict(zip(names, values, strict=True)) for values in zip(*columns, strict=True)]
+    return _reset_infos(_info_columns(info))
 
 
 def make_sb3_vec_env(

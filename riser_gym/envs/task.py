@@ -552,11 +552,11 @@ class RiserTask:
         }
         return observation, info
 
-    def check_action(self, action) -> np.ndarray:
-        """The ``(num_envs, 3)`` float action, refusing wrong shapes, complex and non-finite values
+    def _action_array(self, action) -> np.ndarray:
+        """The ``(num_envs, 3)`` float array of ``action``, refusing wrong shapes and complex values
         (a complex action would otherwise be cut to its real part, silently)."""
         arr = np.asarray(action)
-        if np.iscomplexobj(arr):
+        if arr.dtype.kind == "c":
             raise ValueError(f"action must be real, got a complex {arr.dtype} array")
         arr = np.asarray(arr, dtype=float)
         if arr.shape != (self.num_envs, 3):
@@ -565,9 +565,24 @@ class RiserTask:
             else:
                 expected = "(3,)" if self.num_envs == 1 else f"({self.num_envs}, 3)"
                 raise ValueError(f"action must have shape {expected}, got {arr.shape}")
+        return arr
+
+    def check_action(self, action) -> np.ndarray:
+        """The ``(num_envs, 3)`` float action, refusing wrong shapes, complex and non-finite values
+        (a complex action would otherwise be cut to its real part, silently)."""
+        arr = self._action_array(action)
         if not np.isfinite(arr).all():
             raise ValueError(f"action must be finite, got {action!r}")
         return arr
+
+    def command(self, action) -> tuple[np.ndarray, np.ndarray]:
+        """``(clipped, force)``: the action, checked as by :meth:`check_action`, clipped to
+        ``[-1, 1]``, and the force [N] it commands, both ``(num_envs, 3)`` (one numba pass)."""
+        arr = self._action_array(action)
+        clipped, force = np.empty(arr.shape), np.empty(arr.shape)
+        if not _boundary.command(arr, self.force_limits, clipped, force):
+            self.check_action(action)  # raises: an entry is not finite
+        return clipped, force
 
     def step(self, action, rngs: Sequence[np.random.Generator], skip=None):
         """Advance every env one control period under ``action`` (``(num_envs, 3)``).
@@ -603,8 +618,7 @@ class RiserTask:
         entries of ``info`` (:func:`._boundary.end_period`), ``top`` the exact top displacement
         and slope ``(num_envs, 6)``."""
         config, n = self.config, self.num_envs
-        action = self.check_action(action).clip(-1.0, 1.0)
-        force = action * self.force_limits
+        action, force = self.command(action)
         if self._actuator is not None:  # the thrusters between command and force (the cost stays on the command)
             force = self._actuator.apply(force)
         # a finite (num_envs, 3) force: advance()'s checks hold
