@@ -27,6 +27,7 @@ from riser_gym.envs.actuator import Actuator, ActuatorModel
 from riser_gym.envs.sensor_faults import LEVELS as FAULT_LEVELS
 from riser_gym.envs.sensor_faults import SensorFaults
 from riser_gym.linear import linearize
+from tests.limits import FLOAT32_ULP
 
 LIMITS = np.array([1e7, 1e7, 2e6])
 SEEDS = [0, 1, 2, 3]  # training seeds of the score checks
@@ -104,11 +105,14 @@ def test_actuator_aware_commands_stay_inside_the_limits():
 
 
 # ---------------------------------------------------------------------- sensor faults
+@pytest.mark.cross_backend
 def test_faults_none_is_lqg(random_env):
-    # the per-env modal covariance recursion reproduces LQG's time-varying gains
+    # the per-env modal covariance recursion (numba kernels) reproduces LQG's time-varying gains
+    # (numpy): the float32 actions part by rounding alone, one float32 ulp of the limit 1 at most
+    # (measured: a quarter of it)
     aware = _rollout_actions(LQGFaultsController.from_env(random_env), random_env, 60)
     plain = _rollout_actions(LQGController.from_env(random_env), random_env, 60)
-    np.testing.assert_allclose(aware, plain, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(aware, plain, rtol=0, atol=FLOAT32_ULP)
 
 
 def test_faults_filter_skips_invalid_samples_and_gates_outliers(random_env):
@@ -138,6 +142,7 @@ def test_faults_filter_skips_invalid_samples_and_gates_outliers(random_env):
     assert not np.array_equal(controller._state["z_p"][1], before["z_p"][1])
 
 
+@pytest.mark.cross_backend
 def test_faults_modal_covariance_is_the_direct_recursion(random_env):
     # the controller's kernels (modal covariance, sequential scalar updates, in place, env by env)
     # against the textbook Kalman recursion in the physical state, on random validity patterns

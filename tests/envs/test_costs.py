@@ -8,10 +8,15 @@ import pytest
 
 from riser_gym.envs import costs
 from riser_gym.envs.task import OBSERVATION_BOUND, RiserTask, TaskConfig
+from tests.limits import EVALUATION_RTOL, assert_observations_agree
 
 
+@pytest.mark.cross_backend
 @pytest.mark.parametrize("kwargs", [{}, {"n_elements": 30, "displacement_noise": 0.01, "rate_weight": 7.0}])
 def test_the_public_arithmetic_is_the_tasks(kwargs):
+    """The public numpy arithmetic and the task's numba kernels are two programs evaluating the
+    same formulas on the same state: the float32 observation to its rounding, the reward to one
+    evaluation's (tests/limits.py)."""
     config = TaskConfig(**kwargs, max_episode_steps=5)
     task = RiserTask(2, config)
     arithmetic = costs.TaskArithmetic.of(config)
@@ -31,11 +36,11 @@ def test_the_public_arithmetic_is_the_tasks(kwargs):
         if not config.displacement_noise:
             scaled = np.concatenate([sample, costs.sample_rates(sample, previous, config.control_dt)], axis=1)
             expected = np.clip(scaled * arithmetic.inverse_scales, -OBSERVATION_BOUND, OBSERVATION_BOUND)
-            np.testing.assert_allclose(obs, expected, rtol=1e-5, atol=1e-6)
+            assert_observations_agree(expected, obs)
         w_x, w_u, w_du = arithmetic.cost_weights
         cost = w_x * costs.mean_square(x, arithmetic.node_weights) + costs.effort_cost(action, w_u)
         if previous_action is not None:
             cost = cost + costs.rate_cost(action, previous_action, w_du)
-        np.testing.assert_allclose(-reward, cost, rtol=1e-12)
+        np.testing.assert_allclose(-reward, cost, rtol=EVALUATION_RTOL)
         previous, previous_action = sample, action
         action = -0.5 * action

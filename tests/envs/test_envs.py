@@ -26,7 +26,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
-from tests.limits import HANG_GUARD_S
+from tests.limits import HANG_GUARD_S, assert_observations_agree
 
 ENV_IDS = sorted(riser_gym.ENV_IDS)
 PARTS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
@@ -342,7 +342,10 @@ def test_reward_parts_sum_and_match_their_definitions():
     assert info["rate_cost"] > 0 and info["effort_cost"] > 0
 
 
+@pytest.mark.cross_backend
 def test_observation_is_the_boundary_measurements_with_backward_difference_rates():
+    """The env's kernel and the public numpy conversions are two programs: the float32
+    observation to its rounding both ways (tests/limits.py)."""
     env = RiserVesselEnv()
     sim = env.task.sim
     scales = ObservationScales()
@@ -356,21 +359,22 @@ def test_observation_is_the_boundary_measurements_with_backward_difference_rates
         "velocity": (now["displacement"] - before["displacement"]) / 0.1,
         "slope_rate": (now["slope"] - before["slope"]) / 0.1,
     }
-    np.testing.assert_allclose(obs, measurements_to_observation(measured, scales), rtol=1e-6)
+    assert_observations_agree(measurements_to_observation(measured, scales), obs)
     back = observation_to_measurements(obs, scales)
     for name, value in measured.items():
-        np.testing.assert_allclose(back[name], value, rtol=1e-6, atol=1e-12)
+        assert_observations_agree(value, back[name])  # the float32 rounding, scaled back
     # not the simulator's exact velocity: a backward difference over 0.1 s differs from it
     assert not np.allclose(back["velocity"], sim.top_velocity[0], rtol=1e-3)
 
 
+@pytest.mark.cross_backend
 def test_initial_velocity_gives_exact_initial_rates():
     env = RiserVesselEnv()
     s = env.task.sim.s
     velocity = np.tile(0.5 * s / s[-1], (3, 1))
     obs, _ = env.reset(options={"velocity": velocity})
-    np.testing.assert_allclose(obs[6:9] * 2.0, 0.5, rtol=1e-6)
-    np.testing.assert_allclose(obs[9:] * 0.002, env.task.sim.top_slope_rate[0], rtol=1e-5)
+    assert_observations_agree(np.full(3, 0.5 / 2.0), obs[6:9])  # float32 observations
+    assert_observations_agree(env.task.sim.top_slope_rate[0] / 0.002, obs[9:])
 
 
 @pytest.mark.parametrize("window", [1, 4, 10])
