@@ -11,7 +11,9 @@ that their ratios compare like with like. Actions are zero (the cost of a step d
 on them). The rate is env steps per second: vector steps times ``num_envs``. "numba kernel
 alone" is the simulator's compiled loop called directly on its arrays, "simulator alone"
 ``RiserSimulator.advance`` over one control period with no env around it: the physics floor
-that no env on the same machine can beat.
+that no env on the same machine can beat. Each row's rate is also given as a share of its
+table's floor (the single env's: of ``RiserSimulator.advance``), beside the share the native
+vector env and the SB3 adapter aim at (:data:`TARGETS`).
 """
 
 from __future__ import annotations
@@ -31,6 +33,11 @@ from riser_gym.simulator import RiserSimulator
 ENV_ID = "RiserVessel3D-v1"
 #: A time limit never reached while timing (no resets inside the timed loops).
 NO_LIMIT = 10**9
+#: The vector envs' floor: the batched simulator alone (the first row of each vector table).
+FLOOR = "simulator alone (the floor)"
+#: The share of the floor each front end aims at, by batch size: the batched step should cost
+#: little more than its physics (issue 35).
+TARGETS = {64: {"native vector env": 0.90, "SB3 adapter (RiserVesselSB3VecEnv)": 0.80}}
 
 
 def _best_rates(steps_by_name: dict, num_envs: int, steps: int, repeats: int) -> dict[str, float]:
@@ -96,7 +103,7 @@ def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     forces = np.zeros((num_envs, 3))
     return _best_rates(
         {
-            "simulator alone (the floor)": lambda: sim.advance(forces, 0.1),
+            FLOOR: lambda: sim.advance(forces, 0.1),
             "native vector env": lambda: native.step(actions),
             "SB3 adapter (RiserVesselSB3VecEnv)": lambda: sb3.step(actions),
             "SyncVectorEnv of the single env": lambda: sync.step(actions),
@@ -155,18 +162,24 @@ def main() -> None:
 
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, numpy {np.__version__}")
     single = single_env_rates(args.steps, 10 * args.repeats)
-    kernel = single["numba kernel alone"]
-    print("\nSingle env (nominal task, control period 0.1 s = 10 simulator steps; time relative to the kernel's)")
+    kernel, floor = single["numba kernel alone"], single["RiserSimulator.advance"]
+    print(
+        "\nSingle env (nominal task, control period 0.1 s = 10 simulator steps; time relative to the kernel's;"
+        " rate as a share of RiserSimulator.advance's)"
+    )
     for name, rate in single.items():
-        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step   x{kernel / rate:5.2f}")
+        share = rate / floor
+        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step   x{kernel / rate:5.2f}  {share:5.0%}")
 
     for num_envs in (8, 64):
         steps = max(20, args.steps * 8 // num_envs)
         rates = vector_rates(num_envs, steps, args.repeats)
-        sync = rates["SyncVectorEnv of the single env"]
-        print(f"\n{num_envs} envs (env steps per second; ratio to SyncVectorEnv)")
+        sync, floor = rates["SyncVectorEnv of the single env"], rates[FLOOR]
+        targets = TARGETS.get(num_envs, {})
+        print(f"\n{num_envs} envs (env steps per second; share of the floor; ratio to SyncVectorEnv)")
         for name, rate in rates.items():
-            print(f"  {name:36s} {rate:10.0f}   x{rate / sync:6.1f}")
+            target = f"  (target {targets[name]:.0%})" if name in targets else ""
+            print(f"  {name:36s} {rate:10.0f}  {rate / floor:5.0%}   x{rate / sync:6.1f}{target}")
 
     if args.scores:
         reference_scores("RiserVessel3D-v1", 1)

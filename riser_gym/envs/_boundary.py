@@ -15,7 +15,7 @@ import math
 import numba
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _scaled(value, inverse_scale, bound):
     scaled = value * inverse_scale
     if scaled != scaled:  # NaN (a non-finite state): 0, inside the space
@@ -38,7 +38,7 @@ def command(action, limits, clipped, force):
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _sense(e, k, exact, noise, valid, previous_sample, inverse_control_dt, inverse_scales, bound, observation):
     """Signal ``k`` of env ``e`` (of :func:`observe_and_score`): its sample, rate and observation."""
     sample = exact + noise[e, k]

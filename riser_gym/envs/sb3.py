@@ -25,7 +25,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 from riser_gym.checks import check_boolean, check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
-from riser_gym.envs.vector import seeded_generators
+from riser_gym.envs.vector import any_true, seeded_generators
 
 __all__ = ["RiserVesselSB3VecEnv", "make_sb3_vec_env"]
 
@@ -84,7 +84,7 @@ class RiserVesselSB3VecEnv(VecEnv):
         last observation and the time-limit flag in their infos."""
         dones = terminated | truncated
         infos = _step_infos(_info_columns(info) + [(truncated & ~terminated).tolist()])
-        if dones.any():
+        if any_true(dones):
             ids = np.flatnonzero(dones)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
             for e, reset_info_e in zip(ids.tolist(), _info_list(reset_info), strict=True):

@@ -13,10 +13,18 @@ from riser_gym.checks import check_integer
 from riser_gym.envs.riser_env import RiserVesselEnv, action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 
-__all__ = ["VECTOR_INFO_KEYS", "RiserVesselVectorEnv", "seeded_generators"]
+__all__ = ["VECTOR_INFO_KEYS", "RiserVesselVectorEnv", "any_true", "seeded_generators"]
 
 #: The vector env's info keys: the single env's (all numeric).
 VECTOR_INFO_KEYS = INFO_KEYS
+#: Each info key with the key of its mask.
+_MASK_KEYS = tuple((key, "_" + key) for key in VECTOR_INFO_KEYS)
+
+
+def any_true(mask: np.ndarray) -> bool:
+    """Whether a bool mask has a true entry: ``mask.any()``, at a fraction of its cost on a
+    batch-sized mask (the method runs through numpy's Python-level reductions)."""
+    return np.count_nonzero(mask) > 0
 
 
 def seeded_generators(num_envs: int, seed) -> list[np.random.Generator]:
@@ -135,12 +143,12 @@ class RiserVesselVectorEnv(VectorEnv):
 
     def step(self, actions):
         mode = self.autoreset_mode
-        if mode == AutoresetMode.DISABLED and self._autoreset.any():
+        if mode == AutoresetMode.DISABLED and any_true(self._autoreset):
             raise ValueError(
                 f"envs {np.flatnonzero(self._autoreset).tolist()} have ended: with autoreset_mode "
                 "DISABLED, reset them first (reset(options={'reset_mask': mask}))"
             )
-        skip = self._autoreset if mode == AutoresetMode.NEXT_STEP and self._autoreset.any() else None
+        skip = self._autoreset if mode == AutoresetMode.NEXT_STEP and any_true(self._autoreset) else None
         obs, reward, terminated, truncated, info = self.task.step(actions, self._generators, skip)
         if skip is not None:  # NEXT_STEP autoreset: these envs start over instead of stepping
             ids = np.flatnonzero(skip)
@@ -150,7 +158,7 @@ class RiserVesselVectorEnv(VectorEnv):
                 info[key][ids] = reset_info[key]
         ended = terminated | truncated
         final = None
-        if mode == AutoresetMode.SAME_STEP and ended.any():  # reset now; the ended episode goes in info
+        if mode == AutoresetMode.SAME_STEP and any_true(ended):  # reset now; the ended episode goes in info
             ids = np.flatnonzero(ended)
             final = (obs.copy(), {key: np.array(value, copy=True) for key, value in info.items()}, ids)
             obs[ids], reset_info = self.task.reset(ids, self._generators)
@@ -175,9 +183,9 @@ class RiserVesselVectorEnv(VectorEnv):
         """Gymnasium's vector info: each key's array and its ``"_" + key`` mask (one shared copy)."""
         mask = mask.copy()
         out = {}
-        for key in VECTOR_INFO_KEYS:
+        for key, mask_key in _MASK_KEYS:
             out[key] = info[key]
-            out["_" + key] = mask
+            out[mask_key] = mask
         return out
 
     # The batch has no sub-env objects: an attribute is the batch's own, the same for every env.
