@@ -20,7 +20,8 @@ episode is cut into windows of ``window`` control periods; the loss of a window 
 cost per env, the state is detached between windows (truncated BPTT), Adam with gradient
 clipping. ``python -m agents.apg --env RiserVessel3D-v1 --out runs/apg`` writes ``apg.pt``,
 ``apg.json`` and ``curve.json`` (training cost per window); ``evaluate.py --policies runs/apg``
-scores it like every policy (SB3's ``predict`` protocol).
+scores it like every policy (SB3's ``predict`` protocol). It checkpoints after every batch
+(``runs/apg/checkpoints/``): the same command continues a killed run from its last batch.
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ import numpy as np
 import torch
 
 import riser_gym  # noqa: F401  (registers the ids)
+from agents import rundir
 from riser_gym import torch_backend
 from riser_gym.envs import costs
 from riser_gym.envs.actuator import Actuator, limit_and_lag
@@ -236,6 +238,7 @@ def train(
     residual_alpha: float | None = None,
     base: str = "adaptive",
     rate_penalty: float = 1.0,
+    checkpoints: str | Path | None = None,
 ) -> tuple[torch.nn.Sequential, list[dict]]:
     """Train an MLP policy by truncated BPTT; return it and the curve (cost per window). With
     ``residual_alpha``, the residual form: the action is ``clip(base_law(obs) + alpha *
@@ -244,7 +247,14 @@ def train(
     :data:`TORCH_LAWS` is differentiated through; any other is a constant of the gradient.
     ``rate_penalty`` multiplies the task's rate weight in the training loss only (a smoothness
     regulariser: above 1 it trades cost for less chattering); the curve and every evaluation
-    report the task's own cost."""
+    report the task's own cost.
+
+    With ``checkpoints`` (a folder), the training state (policy, Adam, the noise generator, the
+    curve, the batch count) is written there after every batch of episodes, the one point where
+    nothing is in flight (the next batch starts from fresh episodes), and a run whose folder holds
+    a complete checkpoint of the same settings continues from it: a killed run loses at most one
+    batch's updates, and resumes to the same parameters, to the bit, as the uninterrupted run
+    (tested). ``iterations`` is the budget; a larger one continues a finished run."""
     if not (np.isfinite(rate_penalty) and rate_penalty >= 0.0):
         raise ValueError(f"rate_penalty must be finite and >= 0, got {rate_penalty}")
     check_training_split(env_kwargs or {})
@@ -266,8 +276,29 @@ def train(
     optimizer = torch.optim.Adam(policy.parameters(), lr=lr)
     generator = torch.Generator().manual_seed(seed)
     curve: list[dict] = []
-    episode, done = 0, 0
-    start = time.perf_counter()
+    episode, done, elapsed = 0, 0, 0.0
+    settings = {
+        "env": env_id,
+        "env_kwargs": env_kwargs or {},
+        "batch": batch,
+        "window": window,
+        "hidden": list(hidden),
+        "lr": lr,
+        "seed": seed,
+        "residual_alpha": residual_alpha,
+        "base": base,
+        "rate_penalty": rate_penalty,
+    }
+    if checkpoints is not None:
+        resumed = _read_checkpoint(checkpoints, settings)
+        if resumed is not None:
+            policy.load_state_dict(resumed["policy"])
+            optimizer.load_state_dict(resumed["optimizer"])
+            generator.set_state(resumed["generator"])
+            curve, episode, done = resumed["curve"], resumed["episode"], resumed["done"]
+            elapsed = curve[-1]["wall_s"] if curve else 0.0
+            log(f"resuming from iteration {done} (batch {episode}; {checkpoints})")
+    start = time.perf_counter() - elapsed
     while done < iterations:
         # a fresh batch of training episodes (seeds below 10000; held-out seeds are 20000+)
         vec, task, state = _episodes(env_id, batch, seed * 1000 + episode * batch, env_kwargs or {})
@@ -320,7 +351,50 @@ def train(
             if done >= iterations:
                 break
         vec.close()
+        if checkpoints is not None and done % max(1, -(-horizon // window)) == 0:  # a whole batch: resumable
+            _write_checkpoint(checkpoints, settings, policy, optimizer, generator, curve, episode, done)
     return policy, curve
+
+
+#: A checkpoint's parts: the training state of :func:`train` (``torch.save``), and its settings.
+CHECKPOINT_STATE, CHECKPOINT_SETTINGS = "apg_state.pt", "settings.json"
+
+
+def _write_checkpoint(folder, settings, policy, optimizer, generator, curve, episode, done) -> None:
+    from agents.checkpoints import write_checkpoint
+
+    state = {
+        "policy": policy.state_dict(),
+        "optimizer": optimizer.state_dict(),
+        "generator": generator.get_state(),
+        "curve": curve,
+        "episode": episode,
+        "done": done,
+    }
+    parts = {
+        CHECKPOINT_STATE: lambda path: torch.save(state, path),
+        CHECKPOINT_SETTINGS: lambda path: path.write_text(json.dumps(settings, indent=1, sort_keys=True)),
+    }
+    write_checkpoint(folder, done, parts)
+
+
+def _read_checkpoint(folder, settings: dict) -> dict | None:
+    """The newest complete checkpoint's training state in ``folder`` (``None``: none), after
+    checking that it was written with ``settings``; a one-line ``ValueError`` otherwise."""
+    from agents.checkpoints import newest_complete
+
+    checkpoint, _ = newest_complete(folder, (CHECKPOINT_STATE, CHECKPOINT_SETTINGS))
+    if checkpoint is None:
+        return None
+    written = json.loads(checkpoint.part(CHECKPOINT_SETTINGS).read_text())
+    expected = json.loads(json.dumps(settings, sort_keys=True))  # as JSON holds them (tuples are lists)
+    differ = sorted(k for k in {*written, *expected} if written.get(k) != expected.get(k))
+    if differ:
+        raise ValueError(
+            f"{checkpoint.path} was written with other settings ({', '.join(f'{k}={written.get(k)!r}' for k in differ)}"
+            f"; this run has {', '.join(f'{k}={expected.get(k)!r}' for k in differ)}): give another --out"
+        )
+    return torch.load(checkpoint.part(CHECKPOINT_STATE), weights_only=True)
 
 
 class APGPolicy:
@@ -388,8 +462,17 @@ def main(argv: list[str] | None = None) -> None:
         help="multiplies the task's rate weight w_du in the training loss only, >= 0 (default: 1, the "
         "task's cost); above 1 the policy chatters less at some cost",
     )
+    parser.add_argument(
+        "--env-kwargs", default="{}", help="JSON dict of env keyword arguments (the training split's; recorded)"
+    )
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
+    from agents.cli import parse_env_kwargs
+
+    try:
+        env_kwargs = parse_env_kwargs(args.env_kwargs)
+    except ValueError as error:
+        parser.exit(2, f"agents.apg: error: {error}\n")
     for name in ("iterations", "batch", "window"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} must be >= 1, got {getattr(args, name)}")
@@ -398,20 +481,25 @@ def main(argv: list[str] | None = None) -> None:
         parser.error(f"--residual-alpha must be in (0, 1], got {args.residual_alpha}")
     if not (np.isfinite(args.rate_penalty) and args.rate_penalty >= 0.0):
         parser.error(f"--rate-penalty must be finite and >= 0, got {args.rate_penalty}")
-    policy, curve = train(
-        args.env,
-        args.iterations,
-        args.batch,
-        args.window,
-        hidden,
-        args.lr,
-        args.seed,
-        residual_alpha=args.residual_alpha,
-        base=args.base,
-        rate_penalty=args.rate_penalty,
-    )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    try:
+        policy, curve = train(
+            args.env,
+            args.iterations,
+            args.batch,
+            args.window,
+            hidden,
+            args.lr,
+            args.seed,
+            residual_alpha=args.residual_alpha,
+            base=args.base,
+            rate_penalty=args.rate_penalty,
+            env_kwargs=env_kwargs,
+            checkpoints=out / rundir.CHECKPOINTS,  # the folder train.py's runs keep theirs in
+        )
+    except ValueError as error:  # a checkpoint of other settings, the test split, a bad base
+        parser.exit(2, f"agents.apg: error: {error}\n")
     torch.save(policy.state_dict(), out / "apg.pt")
     config = {
         "env": args.env,
@@ -424,6 +512,8 @@ def main(argv: list[str] | None = None) -> None:
     }
     if args.residual_alpha is not None:
         config["base"] = args.base
+    if env_kwargs:
+        config["env_kwargs"] = env_kwargs
     (out / "apg.json").write_text(json.dumps(config, indent=1))
     (out / "curve.json").write_text(json.dumps(curve, indent=1))
     print(f"wrote {out}/apg.pt, apg.json, curve.json")

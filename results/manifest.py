@@ -30,8 +30,9 @@ _RUN_NAME = re.compile(r"^(?P<env>\w+-v\d+)_(?P<id>.+)_s(?P<seed>\d+)$")
 @dataclass(frozen=True)
 class Program:
     """A program a trainer runs: its command, the file whose presence marks a run directory that
-    exists, how such a run goes on (``None``: the program has no checkpoints, so a run that wrote
-    its marker is finished and kept), and the files of a run that make a model (``optional``:
+    exists, how such a run goes on (``None``: the marker is written when the run ends, so a run
+    that wrote it is finished and kept; until then the program's own command continues it from
+    its checkpoints), and the files of a run that make a model (``optional``:
     copied where the run wrote them)."""
 
     command: tuple[str, ...]

@@ -7,7 +7,8 @@ to where the evaluation and the tables find it.
 A family's ``train:`` entry fills one of the manifest's ``trainers:`` (a program and the arguments
 its families share; :class:`results.manifest.Recipe`). For each seed the program runs in the run
 directory the recipe names; a run directory that exists is resumed (``train.py --resume``; a
-finished ``agents.apg`` run, which has no checkpoints, is kept and an unfinished one restarts).
+finished ``agents.apg`` run is kept, and an unfinished one continues from its last batch's
+checkpoint by the same command).
 The model's files are then copied into ``results/models/<env>_<family>_s<seed>/``. A family
 trained before the trainers existed keeps its command as a recorded ``history:``, which this
 refuses to run.

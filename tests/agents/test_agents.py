@@ -551,7 +551,7 @@ def test_bad_train_flags_fail_fast(argv, message, capsys, tmp_path):
     [
         (["--policies", "nosuch"], "policy 'nosuch'"),
         (["--env", "Nope-v0"], "env must be a riser task id"),
-        (["--episodes", "1"], "--episodes"),
+        (["--episodes", "0"], "--episodes must be in [1, 10000]"),
         (["--env-kwargs", "notjson"], "--env-kwargs must be a JSON object, got 'notjson'"),
         (["nosuch"], "policy 'nosuch'"),
     ],
