@@ -5,11 +5,11 @@
 
 The numba kernel, the numpy reference and the torch backend are different floating-point
 programs of one scheme, and each is a different program again on another CPU: numba compiles
-for the host CPU, numpy and torch pick SIMD kernels for it at run time. Besides this machine's
-three, a subprocess runs the three on the plain x86-64 baseline (:data:`BASELINE_CPU`:
-``NUMBA_CPU_NAME=generic``, no AVX-512 and no FMA; torch's non-vectorised kernels; numpy
-without its run-time dispatched SIMD loops), the variables the inner run of
-``tests/envs/test_cross_backend.py`` sets.
+for the host CPU, numpy and torch (and their BLAS) pick SIMD kernels for it at run time. Besides
+this machine's three, a subprocess runs the three on the plain x86-64 paths
+(:func:`baseline_cpu_environment`: numba for a generic CPU, no AVX-512 and no FMA; torch's
+non-vectorised kernels; numpy without its run-time dispatched SIMD loops), the variables the
+inner run of ``tests/envs/test_cross_backend.py`` sets.
 
 Each scenario (one per task family the tests compare: the nominal and random plants, the VIV
 wake, the heave-driven tension; the actuator and sensor-fault tasks step the base simulator and
@@ -59,15 +59,20 @@ WAKE_FIELDS = ("wake_variable", "wake_rate", "wake_acceleration")  # the rows of
 
 
 def baseline_cpu_environment() -> dict[str, str]:
-    """The variables that make numba, torch and numpy run their plain x86-64 programs: numba
-    compiles for a generic CPU (its cache keys on the CPU name, so the two builds do not mix),
-    torch takes its non-vectorised kernels, numpy disables every SIMD target it dispatches to."""
+    """The variables that make numba, torch and numpy run their plain x86-64 programs, each as far
+    down as it goes: numba compiles for a generic CPU (its cache keys on the CPU name, so the two
+    builds do not mix), torch takes its non-vectorised kernels and its BLAS (MKL) and oneDNN their
+    SSE4 ones, numpy disables every SIMD target it dispatches to (its baseline, x86-64-v2, stays)
+    and its OpenBLAS takes its Nehalem (SSE4.2) kernels."""
     from numpy._core._multiarray_umath import __cpu_dispatch__
 
     return {
         "NUMBA_CPU_NAME": "generic",
         "ATEN_CPU_CAPABILITY": "default",
+        "MKL_ENABLE_INSTRUCTIONS": "SSE4_2",
+        "ONEDNN_MAX_CPU_ISA": "SSE41",
         "NPY_DISABLE_CPU_FEATURES": " ".join(__cpu_dispatch__),
+        "OPENBLAS_CORETYPE": "Nehalem",
     }
 
 

@@ -12,17 +12,19 @@ by rounding that the scheme then carries from step to step. :data:`DRIFT` is tha
 measured: per scenario and field, the affine envelope ``floor + per_step * n_steps`` (in units of
 ``eps``, relative to the field's largest magnitude) of every program's difference to the numba
 kernel's, over 16 draws of each task and horizons of 1 to 300 control periods, on this machine's
-CPU paths and on the plain x86-64 ones (numba for a generic CPU, torch's and numpy's non-SIMD
-kernels). ``python benchmarks/cross_backend.py`` measures and prints it (numpy 2.4.6, numba
-0.68.1, torch 2.13.0+cpu, AMD EPYC with AVX-512). ``floor`` is what a few steps give: the
+CPU paths and on the plain x86-64 ones (numba for a generic CPU, torch's, numpy's and their BLAS'
+non-AVX kernels; that run draws its own tasks, so the plants' own rounding is in its figures).
+``python benchmarks/cross_backend.py`` measures and prints it (numpy 2.4.6, numba 0.68.1, torch
+2.13.0+cpu, AMD EPYC with AVX-512). ``floor`` is what a few steps give: the
 tension's ``T p'`` terms nearly cancel between neighbouring elements, so the forces' rounding,
 small against the tension, is large against their sum, and the velocity and the wake's coupling
 acceleration carry it (10^3 to 10^5 eps) where the displacement, integrated from them, does not.
-``per_step`` is the growth after it: 0.04 to 0.6 eps per step for the displacement, the VIV task
+``per_step`` is the growth after it: 0.04 to 0.75 eps per step for the displacement, the VIV task
 within that (the wake's limit cycle is stable in amplitude: over 3000 steps the wake's
 differences stayed near their floor instead of growing away), so a longer test allows
 proportionally more. The numba kernel itself was bit for bit the same program on both CPU paths
-(no fast-math, so no FMA contraction) except where it calls ``sin`` per step (the heave tension).
+(no fast-math, so no FMA contraction) on the same state, except where it calls ``sin`` per step
+(the heave tension).
 
 A tolerance is that envelope at the test's horizon times :data:`CROSS_PROGRAM_MARGIN`. The tests'
 own batches are other configurations than the measured draws (the wake test's sheared and
@@ -51,15 +53,15 @@ CROSS_PROGRAM_MARGIN = 10.0
 #: actuator and sensor-fault tasks step the ``random`` one and act outside it).
 DRIFT: dict[str, dict[str, tuple[float, float]]] = {
     "nominal": {"displacement": (3.8, 0.037), "velocity": (32000.0, 0.0)},
-    "random": {"displacement": (0.0, 0.62), "velocity": (2700.0, 7.8)},
+    "random": {"displacement": (0.0, 0.75), "velocity": (2800.0, 9.6)},
     "viv": {
         "displacement": (0.0, 0.48),
         "velocity": (3000.0, 2.5),
         "wake_variable": (520.0, 0.12),
-        "wake_rate": (6600.0, 0.88),
+        "wake_rate": (6200.0, 1.8),
         "wake_acceleration": (330000.0, 110.0),
     },
-    "heave": {"displacement": (0.0, 0.37), "velocity": (9700.0, 1.3)},
+    "heave": {"displacement": (0.0, 0.39), "velocity": (9600.0, 2.0)},
 }
 
 #: One evaluation of the same formula by two programs, no steps carried (the heave's tension at a
