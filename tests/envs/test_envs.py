@@ -26,7 +26,7 @@ from riser_gym.measurements import (
     observation_to_measurements,
 )
 from riser_gym.params import RiserParams
-from tests.limits import HANG_GUARD_S, assert_observations_agree
+from tests.limits import EVALUATION_RTOL, HANG_GUARD_S, assert_observations_agree
 
 ENV_IDS = sorted(riser_gym.ENV_IDS)
 PARTS = ("displacement_cost", "effort_cost", "rate_cost", "termination_cost")
@@ -317,7 +317,10 @@ def test_sb3_adapter_matches_dummy_vec_env(env_id):
 
 
 # ---------------------------------------------------------------------- task semantics
+@pytest.mark.cross_backend
 def test_reward_parts_sum_and_match_their_definitions():
+    """The env's numba kernel against numpy's trapezoid, sums and the simulator's slope: one
+    evaluation of each formula by two programs, to one evaluation's rounding (tests/limits.py)."""
     env = RiserVesselEnv(domain_randomization=True, displacement_noise=1e-3, slope_noise=1e-5)
     cfg = env.config
     env.reset(seed=2)
@@ -325,19 +328,19 @@ def test_reward_parts_sum_and_match_their_definitions():
     for action in _actions(3, 10):
         _, reward, _, _, info = env.step(action)
         assert isinstance(reward, float)
-        assert reward == pytest.approx(-sum(info[p] for p in PARTS), rel=1e-12)
+        assert reward == pytest.approx(-sum(info[p] for p in PARTS), rel=EVALUATION_RTOL)
         clipped = np.clip(action.astype(float), -1, 1)
         x = env.displacement_field
         mean_square = np.trapezoid(np.sum(x**2, axis=0), env.task.sim.s) / env.task.sim.l
-        assert info["mean_square_displacement"] == pytest.approx(mean_square, rel=1e-12)
-        assert info["displacement_cost"] == pytest.approx(cfg.displacement_weight * mean_square, rel=1e-12)
-        assert info["effort_cost"] == pytest.approx(cfg.effort_weight * np.sum(clipped**2), rel=1e-12)
+        assert info["mean_square_displacement"] == pytest.approx(mean_square, rel=EVALUATION_RTOL)
+        assert info["displacement_cost"] == pytest.approx(cfg.displacement_weight * mean_square, rel=EVALUATION_RTOL)
+        assert info["effort_cost"] == pytest.approx(cfg.effort_weight * np.sum(clipped**2), rel=EVALUATION_RTOL)
         expected_rate = 0.0 if previous is None else cfg.rate_weight * np.sum((clipped - previous) ** 2)
-        assert info["rate_cost"] == pytest.approx(expected_rate, rel=1e-12, abs=1e-300)
-        np.testing.assert_allclose(info["force"], action_to_force(action, cfg.limits))
+        assert info["rate_cost"] == pytest.approx(expected_rate, rel=EVALUATION_RTOL, abs=1e-300)
+        np.testing.assert_allclose(info["force"], action_to_force(action, cfg.limits), rtol=EVALUATION_RTOL)
         assert info["max_displacement"] == np.abs(x).max()
         np.testing.assert_array_equal(info["top_displacement"], env.task.sim.top_displacement[0])
-        np.testing.assert_allclose(info["top_slope"], env.task.sim.top_slope[0], rtol=1e-12)
+        np.testing.assert_allclose(info["top_slope"], env.task.sim.top_slope[0], rtol=EVALUATION_RTOL)
         previous = clipped
     assert info["rate_cost"] > 0 and info["effort_cost"] > 0
 
