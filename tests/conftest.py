@@ -2,7 +2,9 @@
 libraries' clients), ``baselines/`` (the controllers, LQG), ``agents/`` (training, faults and
 resume, sweeps, reporting), ``project/`` (docs, install, committed results). Nothing is marked
 slow: the whole suite is the README's test command (about 9 minutes on 2 quiet cores;
-pytest prints the ten slowest tests)."""
+pytest prints the ten slowest tests). The ``cross_backend`` marker selects the tests that compare
+two floating-point programs (tolerances from tests/limits.py); tests/envs/test_cross_backend.py
+reruns them on the plain x86-64 CPU paths, about a minute more."""
 
 from __future__ import annotations
 
