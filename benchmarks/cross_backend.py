@@ -8,8 +8,10 @@ programs of one scheme, and each is a different program again on another CPU: nu
 for the host CPU, numpy and torch (and their BLAS) pick SIMD kernels for it at run time. Besides
 this machine's three, a subprocess runs the three on the plain x86-64 paths
 (:func:`baseline_cpu_environment`: numba for a generic CPU, no AVX-512 and no FMA; torch's
-non-vectorised kernels; numpy without its run-time dispatched SIMD loops), the variables the
-inner run of ``tests/envs/test_cross_backend.py`` sets.
+non-vectorised kernels; numpy without its run-time dispatched SIMD loops; their BLAS at SSE4),
+the variables the inner run of ``tests/envs/test_cross_backend.py`` sets. That run draws its own
+tasks, so where a draw itself rounds otherwise there (its LAPACK), that is in its figures too.
+About five minutes on 2 cores.
 
 Each scenario (one per task family the tests compare: the nominal and random plants, the VIV
 wake, the heave-driven tension; the actuator and sensor-fault tasks step the base simulator and
