@@ -105,11 +105,11 @@ def test_actuator_aware_commands_stay_inside_the_limits():
 
 
 # ---------------------------------------------------------------------- sensor faults
-@pytest.mark.cross_backend
 def test_faults_none_is_lqg(random_env):
     # the per-env modal covariance recursion (numba kernels) reproduces LQG's time-varying gains
     # (numpy): the float32 actions part by rounding alone, one float32 ulp of the limit 1 at most
-    # (measured: a quarter of it)
+    # (measured: a quarter of it). Not rerun on the plain CPU paths (not marked cross_backend):
+    # its LQG design takes a minute on SSE4 BLAS; the kernels are rerun by the modal test below
     aware = _rollout_actions(LQGFaultsController.from_env(random_env), random_env, 60)
     plain = _rollout_actions(LQGController.from_env(random_env), random_env, 60)
     np.testing.assert_allclose(aware, plain, rtol=0, atol=FLOAT32_ULP)
