@@ -5,9 +5,10 @@ Gymnasium's ``SyncVectorEnv`` and SB3's ``DummyVecEnv`` of the single env.
     python benchmarks/envs.py --scores       # also the reference laws' scores on both tasks
 
 Every figure is the best of ``--repeats`` timed runs of ``--steps`` vector steps (the single
-env: ten times as many runs; after a warm-up that compiles the kernel), so that another process
-on the machine costs a repeat, not the figure; the runs of the rows of one table take turns, so
-that their ratios compare like with like. Actions are zero (the cost of a step does not depend
+env: ten times as many runs; 64 envs: an eighth of the steps, at least 5; after a warm-up that
+compiles the kernel), so that another process on the machine costs a repeat, not the figure: many
+short runs, of which on a shared machine some go undisturbed; the runs of the rows of one table
+take turns, so that their ratios compare like with like. Actions are zero (the cost of a step does not depend
 on them). The rate is env steps per second: vector steps times ``num_envs``. "numba kernel
 alone" is the simulator's compiled loop called directly on its arrays, "simulator alone"
 ``RiserSimulator.advance`` over one control period with no env around it: the physics floor
@@ -43,13 +44,17 @@ TARGETS = {64: {"native vector env": 0.90, "SB3 adapter (RiserVesselSB3VecEnv)":
 def _best_rates(steps_by_name: dict, num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     """Env steps per second of each ``step()`` (one call steps ``num_envs`` envs), best of
     ``repeats`` runs of ``steps`` calls; the runs take turns, so that load that comes and goes
-    during the run costs each of them alike and their ratios stay fair."""
+    during the run costs each of them alike and their ratios stay fair. Each run follows two
+    untimed calls, so that it starts as warm as it goes on (numba's threads awake, its arrays in
+    cache), whichever row ran before it."""
     for step in steps_by_name.values():
         for _ in range(10):
             step()
     best = dict.fromkeys(steps_by_name, np.inf)
     for _ in range(repeats):
         for name, step in steps_by_name.items():
+            step()
+            step()
             start = time.perf_counter()
             for _ in range(steps):
                 step()
@@ -155,8 +160,8 @@ def reference_scores(env_id: str, episodes: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--steps", type=int, default=300, help="vector steps per timed run")
-    parser.add_argument("--repeats", type=int, default=5, help="timed runs; the best is reported")
+    parser.add_argument("--steps", type=int, default=20, help="vector steps per timed run")
+    parser.add_argument("--repeats", type=int, default=100, help="timed runs; the best is reported")
     parser.add_argument("--scores", action="store_true", help="also score the reference laws")
     args = parser.parse_args()
 
@@ -169,17 +174,17 @@ def main() -> None:
     )
     for name, rate in single.items():
         share = rate / floor
-        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step   x{kernel / rate:5.2f}  {share:5.0%}")
+        print(f"  {name:32s} {rate:10.0f} steps/s  {1e6 / rate:7.1f} us/step   x{kernel / rate:5.2f}  {share:6.1%}")
 
     for num_envs in (8, 64):
-        steps = max(20, args.steps * 8 // num_envs)
+        steps = max(5, args.steps * 8 // num_envs)
         rates = vector_rates(num_envs, steps, args.repeats)
         sync, floor = rates["SyncVectorEnv of the single env"], rates[FLOOR]
         targets = TARGETS.get(num_envs, {})
         print(f"\n{num_envs} envs (env steps per second; share of the floor; ratio to SyncVectorEnv)")
         for name, rate in rates.items():
             target = f"  (target {targets[name]:.0%})" if name in targets else ""
-            print(f"  {name:36s} {rate:10.0f}  {rate / floor:5.0%}   x{rate / sync:6.1f}{target}")
+            print(f"  {name:36s} {rate:10.0f}  {rate / floor:6.1%}   x{rate / sync:6.1f}{target}")
 
     if args.scores:
         reference_scores("RiserVessel3D-v1", 1)
