@@ -23,8 +23,8 @@ acceleration carry it (10^3 to 10^5 eps) where the displacement, integrated from
 within that (the wake's limit cycle is stable in amplitude: over 3000 steps the wake's
 differences stayed near their floor instead of growing away), so a longer test allows
 proportionally more. The numba kernel itself was bit for bit the same program on both CPU paths
-(no fast-math, so no FMA contraction) on the same state, except where it calls ``sin`` per step
-(the heave tension).
+(no fast-math, so no FMA contraction) on the same state (measured with the BLAS left native, so
+that both runs drew the same tasks), except where it calls ``sin`` per step (the heave tension).
 
 A tolerance is that envelope at the test's horizon times :data:`CROSS_PROGRAM_MARGIN`. The tests'
 own batches are other configurations than the measured draws (the wake test's sheared and
