@@ -81,12 +81,10 @@ def check_env_id(env_id: str) -> None:
 def task_config(env_id: str, env_kwargs: dict | None = None):
     """The :class:`riser_gym.envs.task.TaskConfig` that ``gym.make(env_id, **env_kwargs)`` builds
     (its registered kwargs and time limit, then ``env_kwargs``), without building the env."""
-    import gymnasium as gym
-
     from riser_gym.envs.task import TaskConfig
+    from riser_gym.registration import made_kwargs
 
-    spec = gym.spec(env_id.split(":")[-1])
-    return TaskConfig(**{"max_episode_steps": spec.max_episode_steps, **spec.kwargs, **(env_kwargs or {})})
+    return TaskConfig(**made_kwargs(env_id, env_kwargs))
 
 
 def check_task_kwargs(env_id: str, env_kwargs: dict) -> None:

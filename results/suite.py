@@ -83,10 +83,14 @@ def hard_tasks(tasks=None) -> list[str]:
     return [env_id for _, level, env_id in (tasks or suite_tasks()) if level == "hard"]
 
 
-def task_kwargs(env_id: str, split: str = "test") -> dict:
-    """The env kwargs of a task's held-out episodes on ``split`` (none for the base task)."""
+def _check_split(split: str) -> None:
     if split not in EPISODE_FILES:
         raise ValueError(f"split must be one of {sorted(EPISODE_FILES)}, got {split!r}")
+
+
+def task_kwargs(env_id: str, split: str = "test") -> dict:
+    """The env kwargs of a task's held-out episodes on ``split`` (none for the base task)."""
+    _check_split(split)
     return {} if env_id == BASE_TASK else {"split": split}
 
 
@@ -140,8 +144,7 @@ def read_costs(env_id: str, split: str = "test") -> dict[str, dict[int, float]]:
     a one-line ``ValueError`` for a task that is not the suite's, a bad split, or no such file."""
     from riser_gym.registration import check_task_id
 
-    if split not in EPISODE_FILES:
-        raise ValueError(f"split must be one of {sorted(EPISODE_FILES)}, got {split!r}")
+    _check_split(split)
     path = OUT / env_id / EPISODE_FILES[split]
     if not path.is_file():
         check_task_id(env_id)  # a task that is not the suite's: say so first

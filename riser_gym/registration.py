@@ -16,6 +16,7 @@ __all__ = [
     "RESIDUAL_ENV_IDS",
     "check_registered_kwargs",
     "check_task_id",
+    "made_kwargs",
     "register_envs",
     "registered_kwargs",
     "suite_env_ids",
@@ -81,6 +82,14 @@ def registered_kwargs(env_id: str) -> dict:
     :data:`REGISTERED_ID`): what ``gym.make(env_id)`` builds with no kwargs of its own."""
     check_task_id(env_id)
     return dict({**ENV_IDS, **suite_env_ids()}[env_id])
+
+
+def made_kwargs(env_id: str, kwargs: dict | None = None) -> dict:
+    """The task kwargs ``gym.make(env_id, **kwargs)`` passes (its registered time limit and
+    kwargs, :data:`REGISTERED_ID` included, then ``kwargs``): what the SB3 adapter and a
+    :class:`~riser_gym.envs.task.TaskConfig` of the same task are built from."""
+    spec = gym.spec(env_id.split(":")[-1])
+    return {"max_episode_steps": spec.max_episode_steps, **spec.kwargs, **(kwargs or {})}
 
 
 def check_registered_kwargs(env_id: str, given: dict) -> None:

@@ -171,9 +171,8 @@ def _validate_evaluate(trial: dict) -> None:
         split = evaluation_split(trial["train"]["env"], ev.get("split"))
     except ValueError as error:
         raise SpecError(f"trial {name}: evaluate.split: {error}") from None
-    if (
-        split == REPORTED_SPLIT and seed < TEST_SEED
-    ):  # a sweep on validation seeds selects: never on held-out conditions
+    # a sweep on validation seeds selects its model: never on held-out conditions
+    if split == REPORTED_SPLIT and seed < TEST_SEED:
         raise SpecError(
             f"trial {name}: evaluate.seed {seed} is not a test seed ({TEST_SEED}+), and selection runs on the "
             f"training split: set evaluate.split: train (the {REPORTED_SPLIT} split is held out with the test seeds)"

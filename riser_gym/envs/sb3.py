@@ -26,6 +26,7 @@ from riser_gym.checks import check_boolean, check_integer
 from riser_gym.envs.riser_env import action_space, observation_space
 from riser_gym.envs.task import INFO_KEYS, RiserTask, TaskConfig
 from riser_gym.envs.vector import any_true, seeded_generators
+from riser_gym.registration import made_kwargs
 
 __all__ = ["RiserVesselSB3VecEnv", "make_sb3_vec_env"]
 
@@ -179,9 +180,7 @@ def make_sb3_vec_env(
     """The SB3 adapter for a registered id, with its registered kwargs and time limit; with
     ``action_repeat`` > 1 (and ``action_ramp``) wrapped in
     :class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`."""
-    spec = gym.spec(env_id.split(":")[-1])
-    options = {**spec.kwargs, **kwargs}
-    options.setdefault("max_episode_steps", spec.max_episode_steps)
+    options = made_kwargs(env_id, kwargs)
     check_integer("action_repeat", action_repeat, 1)
     if check_boolean("action_ramp", action_ramp) and action_repeat == 1:
         raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
