@@ -24,6 +24,12 @@ control (where LQG itself is worse than zero control, the scale is their distanc
 The suite's aggregates (interquartile mean, stratified bootstrap intervals,
 performance profiles, probability of improvement) are computed on it with rliable
 (:mod:`agents.reporting`).
+
+:func:`bound_normalized_score` puts a cost on the scale of what could be won,
+``(J_zero - J) / (J_zero - J_clair)``: 0 is doing nothing, 1 the task's clairvoyant bound (the
+least cost found by a controller that knows the episode's future, :mod:`results.bounds`). The
+bound is at most zero control's cost by construction (zero control is one of the plans it
+searches), so the scale never degenerates where a design is worse than doing nothing.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ __all__ = [
     "check_training_split",
     "check_training_seed",
     "evaluation_split",
+    "bound_normalized_score",
     "normalized_score",
     "seed_split",
     "test_seeds",
@@ -120,5 +127,28 @@ def normalized_score(cost, zero_cost, lqg_cost):
     if not np.isfinite(span) or span <= 1e-12 * max(abs(zero_cost), 1.0):
         raise ValueError(
             f"the normalised score needs J_zero != J_LQG (finite): J_zero = {zero_cost:.6g}, J_LQG = {lqg_cost:.6g}"
+        )
+    return (zero_cost - np.asarray(cost, dtype=float)) / span
+
+
+def bound_normalized_score(cost, zero_cost, clairvoyant_cost):
+    """``(J_zero - J) / (J_zero - J_clair)``, elementwise: 0 is zero control, 1 the clairvoyant bound.
+
+    ``zero_cost`` and ``clairvoyant_cost`` are the task's references, scalars (means over the
+    same test episodes as ``cost``) or arrays broadcasting against ``cost`` (per episode). No
+    causal policy should score above 1 (a score above 1 is a bug in the policy's scoring or in
+    the bound); below 0 is worse than doing nothing. A bound at or above zero control's cost is
+    refused: zero control is one of the open-loop plans the bound's search starts from or passes,
+    so such a bound is wrong, not a scale.
+    """
+    zero_cost = np.asarray(zero_cost, dtype=float)
+    clairvoyant_cost = np.asarray(clairvoyant_cost, dtype=float)
+    span = zero_cost - clairvoyant_cost
+    small = 1e-12 * np.maximum(np.abs(zero_cost), 1.0)
+    if not np.all(np.isfinite(span)) or np.any(span <= small):
+        raise ValueError(
+            "the bound-normalised score needs J_clair < J_zero (finite): "
+            f"J_zero = {np.array2string(zero_cost, precision=6)}, "
+            f"J_clair = {np.array2string(clairvoyant_cost, precision=6)}"
         )
     return (zero_cost - np.asarray(cost, dtype=float)) / span

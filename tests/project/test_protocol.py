@@ -57,6 +57,20 @@ def test_normalized_score_is_zero_at_zero_control_and_one_at_lqg():
         protocol.normalized_score(costs, zero_cost=20.0, lqg_cost=20.0)
 
 
+def test_bound_normalized_score_is_zero_at_zero_control_and_one_at_the_bound():
+    costs = np.array([80.0, 20.0, 50.0, 10.0, 120.0])
+    scores = protocol.bound_normalized_score(costs, zero_cost=80.0, clairvoyant_cost=10.0)
+    np.testing.assert_allclose(scores, [0.0, 60.0 / 70.0, 30.0 / 70.0, 1.0, -40.0 / 70.0])
+    # not degenerate where a design is worse than zero control: the scale is the bound's
+    assert protocol.bound_normalized_score(900.0, zero_cost=100.0, clairvoyant_cost=20.0) == pytest.approx(-10.0)
+    # per-episode references broadcast: each episode on its own scale
+    per_episode = protocol.bound_normalized_score([30.0, 30.0], zero_cost=[100.0, 50.0], clairvoyant_cost=[20.0, 30.0])
+    np.testing.assert_allclose(per_episode, [70.0 / 80.0, 1.0])
+    for bad in (80.0, 90.0, np.nan):  # a bound at or above zero control's cost is a bug, not a scale
+        with pytest.raises(ValueError, match="J_clair < J_zero"):
+            protocol.bound_normalized_score(costs, zero_cost=80.0, clairvoyant_cost=bad)
+
+
 #: A short episode on a coarse mesh: the protocol's choices, not the physics, are under test.
 SHORT = {"max_episode_steps": 20, "horizon_steps": 20, "n_elements": 10}
 
