@@ -86,9 +86,16 @@ class StopRequest:
         )
 
 
+#: The task's info entries of the training env's per-env infos: the termination reason, so that a
+#: callback can tell a crash from the time limit. SB3's learners and the episode monitor read none.
+TRAINING_INFO_KEYS = ("termination_code",)
+
+
 def make_training_env(config: RunConfig, n_envs: int | None = None):
     """The run's training env stack (``n_envs`` envs, the run's by default): the agent-side
-    transforms, the training-only reward changes and the episode monitor."""
+    transforms, the training-only reward changes and the episode monitor. Its per-env infos
+    carry :data:`TRAINING_INFO_KEYS` only (every entry is in the adapter's ``batch_info``):
+    building all of them is most of the adapter's cost at 64 envs."""
     from agents.factory import make_vec_env
 
     return make_vec_env(
@@ -100,6 +107,7 @@ def make_training_env(config: RunConfig, n_envs: int | None = None):
         action_ramp=config.action_ramp,
         rate_penalty=config.rate_penalty,
         monitor=True,
+        info_keys=TRAINING_INFO_KEYS,
         gamma=config.gamma,
         **config.agent_stack,
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -139,6 +140,7 @@ def make_vec_env(
     rate_penalty: float = 1.0,
     action_ramp: bool = False,
     action_scale: float = 1.0,
+    info_keys: Sequence[str] | None = None,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -161,7 +163,9 @@ def make_vec_env(
     charges the rate cost this many times (:class:`RatePenaltyVecEnv`, above the monitor, which
     keeps the score). ``action_scale`` in (0, 1]: a from-scratch agent's unit action is this
     fraction of the force limits (:class:`ActionScaleVecEnv`, below the previous action the agent
-    observes; in training and evaluation alike)."""
+    observes; in training and evaluation alike). ``info_keys``: the task's info entries the per-env
+    infos carry (all by default; :class:`riser_gym.envs.sb3.RiserVesselSB3VecEnv`), to which
+    the ``rate_penalty`` adds the ``rate_cost`` it reads."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
     from riser_gym.envs.sb3_transforms import ActionScaleVecEnv, PreviousActionVecEnv
     from riser_gym.wrappers import check_action_scale
@@ -176,7 +180,12 @@ def make_vec_env(
     if check_action_scale(action_scale) != 1.0 and residual:
         raise ValueError(f"action_scale must be 1 for a residual agent (its size is alpha), got {action_scale}")
     venv: VecEnv = make_sb3_vec_env(
-        env_id, num_envs=n_envs, action_repeat=action_repeat, action_ramp=action_ramp, **(env_kwargs or {})
+        env_id,
+        num_envs=n_envs,
+        action_repeat=action_repeat,
+        action_ramp=action_ramp,
+        info_keys=info_keys if info_keys is None or rate_penalty == 1.0 else (*info_keys, "rate_cost"),
+        **(env_kwargs or {}),
     )
     if monitor:
         venv = VecMonitor(venv)

@@ -36,9 +36,12 @@ ENV_ID = "RiserVessel3D-v1"
 NO_LIMIT = 10**9
 #: The vector envs' floor: the batched simulator alone (the first row of each vector table).
 FLOOR = "simulator alone (the floor)"
+#: The SB3 adapter as training builds it (:func:`agents.engine.make_training_env`): per-env infos of
+#: :data:`agents.engine.TRAINING_INFO_KEYS`. The default adapter's row (every entry, as DummyVecEnv's) is beside it.
+SB3_TRAINING = "SB3 adapter, training's info_keys"
 #: The share of the floor each front end aims at, by batch size: the batched step should cost
 #: little more than its physics (issue 35).
-TARGETS = {64: {"native vector env": 0.90, "SB3 adapter (RiserVesselSB3VecEnv)": 0.80}}
+TARGETS = {64: {"native vector env": 0.90, SB3_TRAINING: 0.80}}
 
 
 def _best_rates(steps_by_name: dict, num_envs: int, steps: int, repeats: int) -> dict[str, float]:
@@ -93,16 +96,19 @@ def single_env_rates(steps: int, repeats: int) -> dict[str, float]:
 def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
     from stable_baselines3.common.vec_env import DummyVecEnv
 
+    from agents.engine import TRAINING_INFO_KEYS
     from riser_gym.envs.sb3 import RiserVesselSB3VecEnv
 
     actions = np.zeros((num_envs, 3), dtype=np.float32)
     native = RiserVesselVectorEnv(num_envs=num_envs, max_episode_steps=None)
     sb3 = RiserVesselSB3VecEnv(num_envs=num_envs, max_episode_steps=None)
+    sb3_training = RiserVesselSB3VecEnv(num_envs=num_envs, max_episode_steps=None, info_keys=TRAINING_INFO_KEYS)
     sync = gym.make_vec(ENV_ID, num_envs=num_envs, vectorization_mode="sync", max_episode_steps=NO_LIMIT)
     dummy = DummyVecEnv([lambda: gym.make(ENV_ID, max_episode_steps=NO_LIMIT) for _ in range(num_envs)])
     native.reset(seed=0)
     sync.reset(seed=0)
     sb3.reset()
+    sb3_training.reset()
     dummy.reset()
     sim = RiserSimulator(num_envs=num_envs)
     forces = np.zeros((num_envs, 3))
@@ -111,6 +117,7 @@ def vector_rates(num_envs: int, steps: int, repeats: int) -> dict[str, float]:
             FLOOR: lambda: sim.advance(forces, 0.1),
             "native vector env": lambda: native.step(actions),
             "SB3 adapter (RiserVesselSB3VecEnv)": lambda: sb3.step(actions),
+            SB3_TRAINING: lambda: sb3_training.step(actions),
             "SyncVectorEnv of the single env": lambda: sync.step(actions),
             "DummyVecEnv of the single env": lambda: dummy.step(actions),
         },

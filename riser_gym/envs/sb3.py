@@ -7,6 +7,15 @@ with SB3's semantics: an env that ends is reset in the same step, its last obser
 the end was the time limit alone. It matches ``DummyVecEnv`` of ``gym.make(id)`` step for
 step (same seeds, same kwargs). Wrap it in ``VecMonitor`` for episode statistics.
 
+SB3's ``VecEnv`` returns one info dict per env, built in Python every step: at 64 envs, 64 dicts
+of 13 entries, three of them ``(3,)`` arrays, are most of what the adapter adds to the
+simulator. ``info_keys`` names the task's entries the per-env dicts carry (every key of
+:data:`~riser_gym.envs.task.INFO_KEYS` by default, as ``DummyVecEnv``'s); ``"TimeLimit.truncated"``
+and ``"terminal_observation"`` are always there. Training asks for what it reads
+(:func:`agents.factory.make_vec_env`): SB3's learners and the episode monitor read none of the
+task's entries. Every entry of every env stays in :attr:`RiserVesselSB3VecEnv.batch_info`, the
+task's batched info of the last reset or step.
+
 Agent-side transforms (an agent that decides every ``k`` periods, a bounded or an observed
 action) are wrappers of this adapter (:mod:`riser_gym.envs.sb3_transforms`), not its own:
 ``make_sb3_vec_env(..., action_repeat=k, action_ramp=...)`` returns the adapter wrapped.
@@ -16,6 +25,8 @@ Importing this module imports stable-baselines3 (and torch); ``import riser_gym`
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -38,6 +49,8 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: batch size.
         max_episode_steps: time limit in steps (the registered 1000 by default).
         render_mode: ``None`` or ``"rgb_array"``.
+        info_keys: the task's info entries each env's info dict carries (names of
+            :data:`~riser_gym.envs.task.INFO_KEYS`; ``None``: all of them, as ``DummyVecEnv``'s).
         **task_kwargs: the single env's keyword arguments (:class:`TaskConfig`).
     """
 
@@ -46,9 +59,12 @@ class RiserVesselSB3VecEnv(VecEnv):
         num_envs: int = 1,
         max_episode_steps: int | None = 1000,
         render_mode: str | None = None,
+        info_keys: Sequence[str] | None = None,
         **task_kwargs: Any,
     ) -> None:
         check_integer("num_envs", num_envs, 1)
+        self.info_keys = check_info_keys(info_keys)
+        self._reset_infos, self._step_infos = _info_dicts(self.info_keys, False), _info_dicts(self.info_keys, True)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
@@ -56,6 +72,10 @@ class RiserVesselSB3VecEnv(VecEnv):
         self.task = RiserTask(int(num_envs), self.config)
         self._generators = seeded_generators(int(num_envs), None)
         self._actions: np.ndarray | None = None
+        #: The task's info of the last reset or step, batched: each key's array, one row per env
+        #: (an env reset within the step has its ended episode's row). Replaced, not updated,
+        #: by the next step.
+        self.batch_info: dict[str, np.ndarray] = {}
         self._renderer = None
         super().__init__(int(num_envs), observation_space(self.config), action_space())
 
@@ -69,7 +89,8 @@ class RiserVesselSB3VecEnv(VecEnv):
         if any(o != self._options[0] for o in self._options):
             raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
         obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
-        self.reset_infos = _info_list(info)
+        self.batch_info = info
+        self.reset_infos = self._reset_infos(info)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -84,11 +105,12 @@ class RiserVesselSB3VecEnv(VecEnv):
         """SB3's step result of the task's batched one: the envs that ended are reset, their
         last observation and the time-limit flag in their infos."""
         dones = terminated | truncated
-        infos = _step_infos(_info_columns(info) + [(truncated & ~terminated).tolist()])
+        self.batch_info = info
+        infos = self._step_infos(info, (truncated & ~terminated).tolist())
         if any_true(dones):
             ids = np.flatnonzero(dones)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
-            for e, reset_info_e in zip(ids.tolist(), _info_list(reset_info), strict=True):
+            for e, reset_info_e in zip(ids.tolist(), self._reset_infos(reset_info), strict=True):
                 infos[e]["terminal_observation"] = obs[e].copy()
                 self.reset_infos[e] = reset_info_e
             obs[ids] = reset_obs
@@ -137,37 +159,42 @@ class RiserVesselSB3VecEnv(VecEnv):
 
 #: Info entries that are ``(3,)`` arrays per env; the others are plain Python numbers.
 _VECTOR_KEYS = ("top_displacement", "top_slope", "force")
-#: The keys of an env's info dict, in order: the numbers, then the arrays.
-_INFO_NAMES = (*(key for key in INFO_KEYS if key not in _VECTOR_KEYS), *_VECTOR_KEYS)
 
 
-def _info_columns(info: dict) -> list[list]:
-    """The task's batched info as one list per key of :data:`_INFO_NAMES`, one entry per env:
-    plain Python numbers, and ``(3,)`` rows of fresh arrays for :data:`_VECTOR_KEYS`."""
-    columns = [info[key].tolist() for key in _INFO_NAMES[: -len(_VECTOR_KEYS)]]
-    return columns + [list(info[key].copy()) for key in _VECTOR_KEYS]
+def check_info_keys(info_keys: Sequence[str] | None) -> tuple[str, ...]:
+    """``info_keys`` as a tuple in :data:`INFO_KEYS`' order (``None``: all of them); a
+    ``ValueError`` naming the allowed keys for anything else."""
+    if info_keys is None:
+        return INFO_KEYS
+    if isinstance(info_keys, str) or not all(isinstance(key, str) for key in info_keys):
+        raise ValueError(f"info_keys must be a sequence of names of {list(INFO_KEYS)} or None, got {info_keys!r}")
+    unknown = sorted(set(info_keys) - set(INFO_KEYS))
+    if unknown:
+        raise ValueError(f"info_keys must be names of {list(INFO_KEYS)}, got unknown {unknown}")
+    return tuple(key for key in INFO_KEYS if key in info_keys)
 
 
-def _dicts_of_columns(names: tuple[str, ...]):
-    """A function of one list per name to one dict per env, keyed ``names`` in order. Built as a
-    dict display, which CPython fills in one go: about half the time of ``dict(zip(...))``, for
-    the 64 dicts a step of 64 envs builds."""
-    values = ", ".join(f"v{i}" for i in range(len(names)))
-    display = ", ".join(f"{name!r}: v{i}" for i, name in enumerate(names))
+@functools.cache
+def _info_dicts(names: tuple[str, ...], step: bool):
+    """A function of the task's batched info (and, for a ``step``, the time-limit flags as a
+    list) to one dict per env: ``names``' entries, as plain Python numbers or fresh ``(3,)``
+    arrays (:data:`_VECTOR_KEYS`), then ``"TimeLimit.truncated"`` for a step. Built as a dict
+    display, which CPython fills in one go: about half the time of ``dict(zip(...))``."""
+    keys = (*names, "TimeLimit.truncated") if step else names
+    if not keys:
+        source = "def dicts(info):\n    return [{} for _ in range(len(info['time']))]"
+    else:
+        columns = [f"list(info[{key!r}].copy())" if key in _VECTOR_KEYS else f"info[{key!r}].tolist()" for key in names]
+        values = "".join(f"v{i}, " for i in range(len(keys)))  # a trailing comma: one key unpacks too
+        display = ", ".join(f"{key!r}: v{i}" for i, key in enumerate(keys))
+        arguments = "info, flags" if step else "info"
+        source = (
+            f"def dicts({arguments}):\n"
+            f"    return [{{{display}}} for {values}in zip({', '.join(columns + ['flags'] * step)}, strict=True)]"
+        )
     namespace: dict = {}
-    exec(f"def dicts(columns):\n    return [{{{display}}} for {values} in zip(*columns, strict=True)]", namespace)
+    exec(source, namespace)
     return namespace["dicts"]
-
-
-#: Per-env info dicts of a step (the task's entries and ``"TimeLimit.truncated"``).
-_step_infos = _dicts_of_columns((*_INFO_NAMES, "TimeLimit.truncated"))
-_reset_infos = _dicts_of_columns(_INFO_NAMES)
-
-
-def _info_list(info: dict) -> list[dict]:
-    """Per-env info dicts (plain Python values, ``(3,)`` arrays for :data:`_VECTOR_KEYS`) from
-    the task's batched info."""
-    return _reset_infos(_info_columns(info))
 
 
 def make_sb3_vec_env(
@@ -175,16 +202,17 @@ def make_sb3_vec_env(
     num_envs: int = 1,
     action_repeat: int = 1,
     action_ramp: bool = False,
+    info_keys: Sequence[str] | None = None,
     **kwargs: Any,
 ) -> VecEnv:
-    """The SB3 adapter for a registered id, with its registered kwargs and time limit; with
-    ``action_repeat`` > 1 (and ``action_ramp``) wrapped in
-    :class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`."""
+    """The SB3 adapter for a registered id, with its registered kwargs and time limit (and
+    ``info_keys``, :class:`RiserVesselSB3VecEnv`'s); with ``action_repeat`` > 1 (and
+    ``action_ramp``) wrapped in :class:`riser_gym.envs.sb3_transforms.ActionRepeatVecEnv`."""
     options = made_kwargs(env_id, kwargs)
     check_integer("action_repeat", action_repeat, 1)
     if check_boolean("action_ramp", action_ramp) and action_repeat == 1:
         raise ValueError("action_ramp needs action_repeat > 1 (a ramp over one period is a held action)")
-    venv = RiserVesselSB3VecEnv(num_envs=num_envs, **options)
+    venv = RiserVesselSB3VecEnv(num_envs=num_envs, info_keys=info_keys, **options)
     if action_repeat == 1:
         return venv
     from riser_gym.envs.sb3_transforms import ActionRepeatVecEnv

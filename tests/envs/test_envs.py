@@ -316,6 +316,65 @@ def test_sb3_adapter_matches_dummy_vec_env(env_id):
     assert dones > 0
 
 
+@pytest.mark.parametrize("keys", [(), ("termination_code",), ("rate_cost", "force")], ids=repr)
+def test_sb3_adapters_info_keys_choose_the_per_env_entries_and_the_batch_keeps_every_one(keys):
+    """``info_keys`` (how training builds its env) leaves the steps alone and only thins the
+    per-env dicts: the kept entries equal the full adapter's, and every entry of every env is in
+    ``batch_info`` (an env reset within the step: its ended episode's row)."""
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    kwargs = dict(max_episode_steps=4, displacement_limit=9.0)
+    full = make_sb3_vec_env("RiserVessel3DRandom-v1", num_envs=3, **kwargs)
+    lean = make_sb3_vec_env("RiserVessel3DRandom-v1", num_envs=3, info_keys=keys, **kwargs)
+    full.seed(5)
+    lean.seed(5)
+    np.testing.assert_array_equal(full.reset(), lean.reset())
+    for info_f, info_l in zip(full.reset_infos, lean.reset_infos, strict=True):
+        assert set(info_l) == set(keys)
+        _assert_info_equal(info_f, info_l, keys)
+    dones = 0
+    for actions in _actions(7, 10, (3, 3)):
+        obs_f, rew_f, done_f, infos_f = full.step(actions)
+        obs_l, rew_l, done_l, infos_l = lean.step(actions)
+        for a, b in [(obs_f, obs_l), (rew_f, rew_l), (done_f, done_l)]:
+            np.testing.assert_array_equal(a, b)
+        for e, (info_f, info_l) in enumerate(zip(infos_f, infos_l, strict=True)):
+            assert set(info_l) == {*keys, "TimeLimit.truncated"} | ({"terminal_observation"} if done_f[e] else set())
+            _assert_info_equal(info_f, info_l, (*keys, "TimeLimit.truncated"))
+            if done_f[e]:
+                np.testing.assert_array_equal(info_f["terminal_observation"], info_l["terminal_observation"])
+            for key in INFO_KEYS:
+                np.testing.assert_array_equal(lean.batch_info[key][e], info_f[key], err_msg=key)
+        dones += done_f.sum()
+    assert dones > 0
+
+
+@pytest.mark.parametrize(
+    ("keys", "match"), [("force", "sequence of names"), (["force", "speed"], "unknown \\['speed'\\]")]
+)
+def test_sb3_adapter_refuses_unknown_info_keys(keys, match):
+    from riser_gym.envs.sb3 import make_sb3_vec_env
+
+    with pytest.raises(ValueError, match=f"info_keys must .*{match}"):
+        make_sb3_vec_env("RiserVessel3D-v1", info_keys=keys)
+
+
+def test_the_training_env_carries_the_keys_its_wrappers_read():
+    """The training stack's per-env infos: the termination reason, and the rate cost that a
+    rate penalty reads; an evaluation env's carry every entry (its metrics read the arrays)."""
+    from agents.engine import TRAINING_INFO_KEYS
+    from agents.factory import make_vec_env
+
+    for rate_penalty, extra in [(1.0, ()), (3.0, ("rate_cost",))]:
+        venv = make_vec_env("RiserVessel3D-v1", 2, info_keys=TRAINING_INFO_KEYS, rate_penalty=rate_penalty)
+        venv.reset()
+        infos = venv.step(np.zeros((2, 3), dtype=np.float32))[3]
+        assert set(infos[0]) == {*TRAINING_INFO_KEYS, *extra, "TimeLimit.truncated"}
+    venv = make_vec_env("RiserVessel3D-v1", 2)
+    venv.reset()
+    assert set(venv.step(np.zeros((2, 3), dtype=np.float32))[3][0]) == {*INFO_KEYS, "TimeLimit.truncated"}
+
+
 # ---------------------------------------------------------------------- task semantics
 @pytest.mark.cross_backend
 def test_reward_parts_sum_and_match_their_definitions():
