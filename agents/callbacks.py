@@ -1,8 +1,11 @@
-"""The training run's callback (``train.py``): periodic evaluation next to the adaptive law,
-crash-safe checkpoints (:mod:`agents.checkpoints`), the exact budget and a clean stop."""
+"""The training run's callback (``train.py``): periodic evaluation next to the adaptive law
+(and of the untrained policy, a residual's base law, as a candidate of model selection), critic
+warm-up with the actor frozen, crash-safe checkpoints (:mod:`agents.checkpoints`), the exact
+budget and a clean stop."""
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import pickle
@@ -20,7 +23,37 @@ from agents.config import OFF_POLICY
 from agents.evaluation import run_episodes
 from agents.factory import POLICY_NAMES, evaluation_stack, make_vec_env
 
-__all__ = ["RunCallback", "atomic_model_save", "random_state", "set_random_state"]
+__all__ = ["RunCallback", "actor_parameters", "atomic_model_save", "frozen", "random_state", "set_random_state"]
+
+
+def actor_parameters(model) -> list:
+    """The parameters of an on-policy model's actor: its action head, its noise's log-std, the
+    policy half of its MLP and, for recurrent PPO with separate LSTMs, the actor's LSTM (a shared
+    LSTM is the critic's too, and stays trainable)."""
+    policy = model.policy
+    modules = [policy.action_net, policy.mlp_extractor.policy_net]
+    if not getattr(policy, "share_features_extractor", True):
+        modules.append(policy.pi_features_extractor)
+    if hasattr(policy, "lstm_actor") and not policy.shared_lstm:
+        modules.append(policy.lstm_actor)
+    parameters = [p for module in modules for p in module.parameters()]
+    if isinstance(getattr(policy, "log_std", None), torch.nn.Parameter):
+        parameters.append(policy.log_std)
+    return parameters
+
+
+@contextlib.contextmanager
+def frozen(parameters: list):
+    """``parameters`` take no gradient inside (Adam skips a parameter without one: neither it nor
+    its moments change), and their ``requires_grad`` is restored after."""
+    previous = [p.requires_grad for p in parameters]
+    for p in parameters:
+        p.requires_grad_(False)
+    try:
+        yield
+    finally:
+        for p, flag in zip(parameters, previous, strict=True):
+            p.requires_grad_(flag)
 
 
 def random_state(model) -> dict:
@@ -47,6 +80,12 @@ class RunCallback(BaseCallback):
     """The run's one callback: evaluations on the grid ``eval_freq, 2 eval_freq, ...`` (the
     last one after training ends, so that it scores the final model), checkpoints, the exact
     budget and a clean stop when ``self.stop.signum`` is set (a signal, :class:`StopRequest`).
+
+    With ``config.evaluate_start`` the untrained policy is evaluated at step 0 too, a candidate of
+    the best model like every later evaluation (for a zero-initialised residual it is the base
+    law, so a run whose updates only harm is selected as its base). The updates that follow
+    rollouts ending within ``config.critic_warmup`` env steps train the critic alone (the actor's
+    parameters frozen, :func:`actor_parameters`).
 
     Checkpoints are taken at the start of a rollout, the one point where nothing is in flight:
     the model has just been updated and the random generators are those the next rollout
@@ -76,12 +115,17 @@ class RunCallback(BaseCallback):
         self.next_checkpoint = (done // self.config.checkpoint_freq + 1) * self.config.checkpoint_freq
         self.rng_snapshot = random_state(self.model)
         learn_step = self.model.train
+        warmup = self.config.critic_warmup
 
         def train_then_snapshot(*args, **kwargs):
-            learn_step(*args, **kwargs)
+            warming = self.model.num_timesteps <= warmup
+            with frozen(actor_parameters(self.model)) if warming else contextlib.nullcontext():
+                learn_step(*args, **kwargs)
             self.rng_snapshot = random_state(self.model)
 
         self.model.train = train_then_snapshot  # an instance attribute; kept out of every save
+        if self.config.evaluate_start and self.num_timesteps == 0 and not self.history:
+            self._evaluate()  # deterministic episodes on their own envs: no generator of the run moves
 
     def _on_rollout_end(self) -> None:
         self.rng_snapshot = random_state(self.model)  # off-policy agents before learning_starts

@@ -23,11 +23,20 @@ from pathlib import Path
 
 from riser_gym.protocol import VALIDATION_SEED, check_training_split
 
-__all__ = ["DEFAULT_EVAL_SEED", "RunConfig", "flag"]
+__all__ = ["DEFAULT_EVAL_SEED", "RESIDUAL_CRITIC_WARMUP_ROLLOUTS", "RESIDUAL_LOG_STD_INIT", "RunConfig", "flag"]
 
 #: The periodic evaluation (model selection) runs on validation seeds ``eval_seed + i``
 #: (:mod:`riser_gym.protocol`): training seeds never reach them, and test seeds are never used.
 DEFAULT_EVAL_SEED = VALIDATION_SEED
+
+#: A residual on-policy run's start (Silver et al. 2018, Johannink et al. 2019: the residual starts
+#: at zero, with little noise, after its critic): the initial log-std of the policy's noise (gSDE's
+#: -6 costs the base laws of the hard tasks 4-5 % on the validation episodes, the recipes' -3
+#: 12-15 times their cost; docs/training.md, "Residual RL") and the rollouts of critic warm-up.
+RESIDUAL_LOG_STD_INIT = -6.0
+RESIDUAL_CRITIC_WARMUP_ROLLOUTS = 4
+#: The algorithms that learn from rollouts of their current policy (critic warm-up is theirs).
+ON_POLICY = ("ppo", "ppo_lstm")
 
 
 def flag(name: str) -> str:
@@ -48,6 +57,8 @@ class RunConfig:
         smoothing: low-pass factor in [0, 1) of the residual correction.
         history: observations stacked for the agent.
         previous_action: the agent observes its previous action too.
+        privileged_critic: the critic sees the simulator's true state in training
+            (:mod:`agents.privileged`); the actor, and so the saved policy, only the sensors.
         normalize: running normalisation of the agent's observations.
         normalize_reward: the reward scaled by a running estimate of the return's std (training only).
         rate_penalty: the rate cost is charged this many times in the training reward.
@@ -55,6 +66,12 @@ class RunConfig:
         action_ramp: ramp each action in from the previous one over its periods.
         action_scale: the agent's unit action as a fraction, in (0, 1], of the force limits.
         zero_init: the untrained agent's action is zero (its action head zeroed).
+        critic_warmup: env steps at the start in which only the critic learns, the actor frozen
+            (on-policy algorithms; a residual run's critic then knows the base law's values
+            before the first policy update moves it).
+        evaluate_start: the untrained policy is evaluated at step 0 and is a candidate of model
+            selection (a zero-initialised residual's is its base law: nothing that scores worse
+            on the validation episodes is selected).
         timesteps: the budget in env steps (exact).
         seed: the training seed, in [0, 10000).
         n_envs: envs in the training batch.
@@ -76,6 +93,7 @@ class RunConfig:
     smoothing: float = 0.0
     history: int = 1
     previous_action: bool = False
+    privileged_critic: bool = False
     normalize: bool = False
     normalize_reward: bool = False
     rate_penalty: float = 1.0
@@ -83,6 +101,8 @@ class RunConfig:
     action_ramp: bool = False
     action_scale: float = 1.0
     zero_init: bool = False
+    critic_warmup: int = 0
+    evaluate_start: bool = False
     timesteps: int = 30_000
     seed: int = 0
     n_envs: int = 8
@@ -121,6 +141,7 @@ class RunConfig:
             "smoothing": self.smoothing,
             "base": self.base,
             "previous_action": self.previous_action,
+            "privileged_critic": self.privileged_critic,
             "action_scale": self.action_scale,
         }
 
@@ -137,7 +158,12 @@ class RunConfig:
         given, with the quick budget (``timesteps``' default: a recipe's budget is hours on two
         cores); ``True``, the recipe's budget too (the whole recipe); ``False``, no recipe (the
         defaults of :class:`RunConfig`, SB3's hyperparameters). With a recipe the action head
-        starts at zero unless ``zero_init`` is given; without, a residual agent's does.
+        starts at zero unless ``zero_init`` is given; without, a residual agent's does. A residual
+        run evaluates its start (the base law) as a candidate of model selection unless
+        ``evaluate_start`` is given; a residual on-policy run with a recipe also starts with
+        :data:`RESIDUAL_LOG_STD_INIT` (unless ``hp`` gives ``log_std_init``) and
+        critic warm-up for its first :data:`RESIDUAL_CRITIC_WARMUP_ROLLOUTS` rollouts (``critic_warmup``
+        in env steps, unless given).
         A ``ValueError`` naming the setting if one is unknown or a recipe cannot be read."""
         from agents.config import parse_overrides
 
@@ -179,10 +205,16 @@ class RunConfig:
             if recipe.get("task_kwargs"):  # the entry's task kwargs, those given winning key by key
                 values["env_kwargs"] = {**recipe["task_kwargs"], **dict(settings.get("env_kwargs") or {})}
             values.setdefault("zero_init", True)
+            if residual and algo in ON_POLICY:  # the residual's safe start
+                hyperparameters["log_std_init"] = RESIDUAL_LOG_STD_INIT
         values.setdefault("zero_init", residual)
+        values.setdefault("evaluate_start", residual)
         if isinstance(hp, Mapping):
             hp = [f"{key}={_hp_text(value)}" for key, value in hp.items()]
         hyperparameters.update(parse_overrides(algo, list(hp)))
+        if use_recipe is not False and residual and algo in ON_POLICY and "n_steps" in hyperparameters:
+            rollout = values.get("n_envs", defaults.n_envs) * hyperparameters["n_steps"]
+            values.setdefault("critic_warmup", RESIDUAL_CRITIC_WARMUP_ROLLOUTS * rollout)
         values["hyperparameters"] = hyperparameters
         values["recipe"] = source
         values.setdefault("out", default_out(algo, env, residual, values.get("seed", defaults.seed)))
@@ -197,7 +229,7 @@ class RunConfig:
     def check(self) -> None:
         """Every setting in its range, the task's kwargs built and stepped once: else a
         ``ValueError`` of one line naming the parameter (its ``train.py`` flag) and its range."""
-        from agents.config import ALGORITHMS, check_hyperparameters
+        from agents.config import ALGORITHMS, PRIVILEGED_CRITIC, check_hyperparameters
         from agents.factory import check_env_id, check_task_kwargs
         from baselines.residual import BASE_LAWS
 
@@ -227,6 +259,10 @@ class RunConfig:
             ),
             (_whole(self.history) and self.history >= 1, f"--history must be >= 1, got {self.history}"),
             (
+                not self.privileged_critic or self.algo in PRIVILEGED_CRITIC,
+                f"--privileged-critic needs --algo one of {list(PRIVILEGED_CRITIC)}, got {self.algo}",
+            ),
+            (
                 _finite(self.rate_penalty) and self.rate_penalty >= 0.0,
                 f"--rate-penalty must be a finite number >= 0, got {self.rate_penalty}",
             ),
@@ -253,6 +289,14 @@ class RunConfig:
                 and _whole(self.checkpoint_freq)
                 and self.checkpoint_freq >= 1,
                 "--eval-freq and --checkpoint-freq must be >= 1",
+            ),
+            (
+                _whole(self.critic_warmup) and self.critic_warmup >= 0,
+                f"--critic-warmup must be an integer >= 0, got {self.critic_warmup}",
+            ),
+            (
+                self.critic_warmup == 0 or self.algo in ON_POLICY,
+                f"--critic-warmup needs an on-policy algorithm ({', '.join(ON_POLICY)}), got {self.algo}",
             ),
             (
                 _whole(self.eval_episodes) and self.eval_episodes >= 1,
@@ -288,12 +332,15 @@ class RunConfig:
     def from_dict(cls, config: Mapping, path: str | Path = "config.json") -> RunConfig:
         """The run of a ``config.json`` document (checked by :func:`agents.rundir.check_run_config`),
         older files migrated: a field they lack takes the value those runs had (the defaults of
-        its time: ``zero_init`` was the residual flag), a recipe named ``ppo.yml: <entry>`` is
+        its time: ``zero_init`` was the residual flag, ``critic_warmup`` 0 and ``evaluate_start``
+        false), a recipe named ``ppo.yml: <entry>`` is
         ``agents/hyperparams/ppo.yml#<entry>``, and entries no run field holds are dropped."""
         from agents.rundir import check_run_config
 
         config = dict(check_run_config(dict(config) if isinstance(config, Mapping) else config, path))
         config.setdefault("zero_init", config["residual"])
+        config.setdefault("critic_warmup", 0)
+        config.setdefault("evaluate_start", False)
         recipe = config.get("recipe")
         if isinstance(recipe, str) and ": " in recipe and "#" not in recipe:
             file, entry = recipe.split(": ", 1)

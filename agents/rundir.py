@@ -115,6 +115,8 @@ OPTIONAL_FIELDS = {
     "action_ramp": _BOOL,
     "action_scale": _NUMBER,
     "zero_init": _BOOL,
+    "critic_warmup": _INTEGER,
+    "evaluate_start": _BOOL,
     "smoothing": _NUMBER,
     "base": _STRING,
     "out": _STRING,

@@ -113,6 +113,22 @@ def build_parser() -> argparse.ArgumentParser:
         "(default: on with a recipe; with --no-recipe, on for residual agents)",
     )
     parser.add_argument(
+        "--critic-warmup",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help="env steps at the start in which only the critic learns, the actor frozen (PPO, recurrent PPO) "
+        "(default: a residual run with a recipe its first 4 rollouts, else 0)",
+    )
+    parser.add_argument(
+        "--evaluate-start",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="evaluate the untrained policy at step 0 as a candidate of model selection: a residual run's "
+        "selected model is then never worse than its base law on the validation episodes (default: on for "
+        "residual runs)",
+    )
+    parser.add_argument(
         "--action-repeat",
         type=int,
         default=d.action_repeat,
@@ -142,6 +158,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=d.previous_action,
         help=f"append the agent's previous action to its observation: the rate cost depends on it (default: {recipe} "
         "off)",
+    )
+    parser.add_argument(
+        "--privileged-critic",
+        action=argparse.BooleanOptionalAction,
+        default=d.privileged_critic,
+        help="the critic sees the simulator's true state in training, the actor only the sensors (ppo, sac; "
+        f"agents/privileged.py; default: {recipe} off)",
     )
     parser.add_argument(
         "--timesteps",

@@ -20,6 +20,8 @@ TRAIN_KEYS = {
     "action_ramp",
     "action_scale",
     "zero_init",
+    "critic_warmup",
+    "evaluate_start",
     "recipe",
     "previous_action",
     "rate_penalty",
