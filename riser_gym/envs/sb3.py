@@ -64,7 +64,6 @@ class RiserVesselSB3VecEnv(VecEnv):
     ) -> None:
         check_integer("num_envs", num_envs, 1)
         self.info_keys = check_info_keys(info_keys)
-        self._reset_infos, self._step_infos = _info_dicts(self.info_keys, False), _info_dicts(self.info_keys, True)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
@@ -76,6 +75,10 @@ class RiserVesselSB3VecEnv(VecEnv):
         #: (an env reset within the step has its ended episode's row). Replaced, not updated,
         #: by the next step.
         self.batch_info: dict[str, np.ndarray] = {}
+        #: Functions called with the ids of the envs that a step ended, before they are reset:
+        #: their episode's last state is still in ``task`` (a wrapper that reads the state, such as
+        #: a privileged critic's, extends their terminal observations with it).
+        self.episode_end_hooks: list = []
         self._renderer = None
         super().__init__(int(num_envs), observation_space(self.config), action_space())
 
@@ -90,7 +93,7 @@ class RiserVesselSB3VecEnv(VecEnv):
             raise ValueError("RiserVesselSB3VecEnv takes the same reset options for every env")
         obs, info = self.task.reset(np.arange(self.num_envs), self._generators, options)
         self.batch_info = info
-        self.reset_infos = self._reset_infos(info)
+        self.reset_infos = _info_dicts(self.info_keys, False)(info)
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -106,11 +109,13 @@ class RiserVesselSB3VecEnv(VecEnv):
         last observation and the time-limit flag in their infos."""
         dones = terminated | truncated
         self.batch_info = info
-        infos = self._step_infos(info, (truncated & ~terminated).tolist())
+        infos = _info_dicts(self.info_keys, True)(info, (truncated & ~terminated).tolist())
         if any_true(dones):
             ids = np.flatnonzero(dones)
+            for hook in self.episode_end_hooks:
+                hook(ids)
             reset_obs, reset_info = self.task.reset(ids, self._generators)
-            for e, reset_info_e in zip(ids.tolist(), self._reset_infos(reset_info), strict=True):
+            for e, reset_info_e in zip(ids.tolist(), _info_dicts(self.info_keys, False)(reset_info), strict=True):
                 infos[e]["terminal_observation"] = obs[e].copy()
                 self.reset_infos[e] = reset_info_e
             obs[ids] = reset_obs
