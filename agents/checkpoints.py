@@ -353,6 +353,12 @@ def run_lock(run_dir: str | Path, say: Callable[[str], None] = print):
 # the env stack's state
 
 
+#: Attributes of an env layer that link it to others rather than hold its state: the layer below,
+#: SB3's attribute cache, and the adapter's episode-end hooks (the wrappers above that registered
+#: them, which a fresh stack registers again).
+_LINKS = ("venv", "class_attributes", "episode_end_hooks")
+
+
 def env_state(venv) -> list[tuple[str, dict]]:
     """The state of an SB3 env stack, layer by layer (outermost first): each wrapper's and the
     innermost env's attributes, without the links between layers. With the same stack built
@@ -362,7 +368,7 @@ def env_state(venv) -> list[tuple[str, dict]]:
 
     layers = []
     while True:
-        state = {key: value for key, value in vars(venv).items() if key not in ("venv", "class_attributes")}
+        state = {key: value for key, value in vars(venv).items() if key not in _LINKS}
         if "_renderer" in state:
             state["_renderer"] = None  # a window, not state
         layers.append((type(venv).__qualname__, state))

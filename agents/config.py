@@ -16,6 +16,7 @@ from dataclasses import dataclass
 __all__ = [
     "ALGORITHMS",
     "OFF_POLICY",
+    "PRIVILEGED_CRITIC",
     "POLICIES",
     "check_hyperparameters",
     "default_hyperparameters",
@@ -95,6 +96,8 @@ class TD3Config:
 ALGORITHMS = {"ppo": PPOConfig, "ppo_lstm": PPOLSTMConfig, "sac": SACConfig, "td3": TD3Config}
 #: The algorithms with a replay buffer (the others learn from rollouts of the current policy).
 OFF_POLICY = ("sac", "td3")
+#: The algorithms that take a privileged critic (:mod:`agents.privileged`): an on-policy and an off-policy one.
+PRIVILEGED_CRITIC = ("ppo", "sac")
 #: The SB3 policy of each algorithm (rl-zoo3's ``policy`` key of a recipe entry).
 POLICIES = {"ppo": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy", "sac": "MlpPolicy", "td3": "MlpPolicy"}
 

@@ -108,6 +108,7 @@ def make_training_env(config: RunConfig, n_envs: int | None = None):
         rate_penalty=config.rate_penalty,
         monitor=True,
         info_keys=TRAINING_INFO_KEYS,
+        privileged_state=config.privileged_critic,
         gamma=config.gamma,
         **config.agent_stack,
     )

@@ -141,6 +141,8 @@ def make_vec_env(
     action_ramp: bool = False,
     action_scale: float = 1.0,
     info_keys: Sequence[str] | None = None,
+    privileged_critic: bool = False,
+    privileged_state: bool = False,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -165,7 +167,10 @@ def make_vec_env(
     fraction of the force limits (:class:`ActionScaleVecEnv`, below the previous action the agent
     observes; in training and evaluation alike). ``info_keys``: the task's info entries the per-env
     infos carry (all by default; :class:`riser_gym.envs.sb3.RiserVesselSB3VecEnv`), to which
-    the ``rate_penalty`` adds the ``rate_cost`` it reads."""
+    the ``rate_penalty`` adds the ``rate_cost`` it reads. ``privileged_critic``: the observation
+    is followed by the simulator's true state (:class:`agents.privileged.PrivilegedStateVecEnv`)
+    where ``privileged_state`` (training), by NaN in its place otherwise
+    (:class:`agents.privileged.SensorsOnlyVecEnv`: the actor reads the sensors only)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
     from riser_gym.envs.sb3_transforms import ActionScaleVecEnv, PreviousActionVecEnv
     from riser_gym.wrappers import check_action_scale
@@ -201,6 +206,15 @@ def make_vec_env(
         venv = PreviousActionVecEnv(venv)
     if history > 1:  # below the normaliser: off-policy agents store its original (stacked) obs
         venv = VecFrameStack(venv, n_stack=history)
+    if privileged_critic:  # above the agent's own observation transforms: they are the sensor part
+        from agents.privileged import PrivilegedStateVecEnv, SensorsOnlyVecEnv, adapter_of, privileged_state_size
+
+        if privileged_state:
+            venv = PrivilegedStateVecEnv(venv)
+        else:
+            venv = SensorsOnlyVecEnv(venv, privileged_state_size(adapter_of(venv).task))
+    elif privileged_state:
+        raise ValueError("privileged_state needs privileged_critic (the state is the privileged critic's input)")
     if (normalize or normalize_reward) and normalize_stats is not None:
         venv = VecNormalize.load(str(normalize_stats), venv)
         venv.training = False
@@ -263,7 +277,8 @@ def make_model(
     """An SB3 model of ``algo`` with ``hyperparameters`` (see :mod:`agents.config`); with
     ``zero_init`` its untrained deterministic action is zero (:func:`zero_init_action_head`).
     Training runs single-threaded (:func:`agents.threads.single_threaded_learner`) with Adam's ``foreach``
-    updates (the same numbers as its per-tensor loop)."""
+    updates (the same numbers as its per-tensor loop). A ``venv`` with the privileged state
+    (:class:`agents.privileged.PrivilegedStateVecEnv`) gets the algorithm's privileged-critic policy."""
     if algo not in ALGORITHMS:
         raise ValueError(f"algo must be one of {sorted(ALGORITHMS)}, got {algo!r}")
     hp = dict(hyperparameters)
@@ -288,8 +303,15 @@ def make_model(
         sigma = hp.pop("action_noise_std")
         n_actions = venv.action_space.shape[0]
         hp["action_noise"] = NormalActionNoise(np.zeros(n_actions), sigma * np.ones(n_actions))
+    from agents.privileged import privileged_layer, privileged_policy
+
+    policy = POLICIES[algo]
+    privileged = privileged_layer(venv)
+    if privileged is not None:
+        policy = privileged_policy(algo)
+        policy_kwargs["sensor_dim"] = privileged.sensor_dim
     model = algorithm_class(algo)(
-        POLICIES[algo],
+        policy,
         venv,
         policy_kwargs=policy_kwargs,
         seed=seed,
