@@ -41,7 +41,7 @@ import numpy as np
 from riser_gym._layout import KH
 from riser_gym.checks import check_integer, check_number
 
-__all__ = ["LEVELS", "SPECTRA", "HeaveTension", "TensionerHeave", "wave_spectrum"]
+__all__ = ["LEVELS", "LEVELS_V2", "SPECTRA", "HeaveTension", "TensionerHeave", "wave_spectrum"]
 
 SPECTRA = ("jonswap", "pierson_moskowitz")
 #: The largest stiffness [N/m] of the tensioner and of its end-stops accepted.
@@ -265,4 +265,34 @@ LEVELS = {
         "train": {"heave": {"significant_height": [6.0, 8.0], "peak_period": [15.0, 18.0], "peak_enhancement": 7.0}},
         "test": {"heave": {"significant_height": [8.0, 10.0], "peak_period": [18.0, 21.0], "peak_enhancement": 7.0}},
     },
+}
+
+
+def _v2_heave(height: list[float], period: list[float]) -> dict:
+    return {
+        "heave": {
+            "significant_height": height,
+            "peak_period": period,
+            "peak_enhancement": 10.0,
+            "n_components": 4,
+            "band": [0.9, 1.1],
+            "tensioner_stiffness": 5.0e7,
+        }
+    }
+
+
+#: Version 2 of the heave levels (issue 34; :mod:`riser_gym.scenarios`): inside the first Mathieu
+#: tongue of the vessel-swing mode (``omega_1`` = 0.175 rad/s nominal; the mode the top end
+#: damps, its top participation 1.0), a narrow-band swell (JONSWAP ``gamma = 10``, four
+#: components within +-10 % of the peak) at twice its frequency (``Tp`` near 18 s), on a
+#: tensioner five times the v1 one's stiffness (5e7 N/m, still within the 5 m stroke: the
+#: heave's amplitude ``sqrt(2) Hs / 4`` is 2.8-3.9 m). The tension's relative swing ``delta =
+#: k_t a / T0`` is 0.3-0.6, so the mode's Mathieu growth rate ``delta omega_1 / 4`` (0.013-0.027
+#: 1/s) exceeds its damping ``d_a / 2 M`` (0.008 1/s): the uncontrolled riser is parametrically
+#: unstable (tests/envs/test_heave.py measures the growth against the chart). The splits differ
+#: in the sea's height; the levels in it.
+LEVELS_V2 = {
+    "easy": {"train": _v2_heave([4.0, 6.0], [16.0, 20.0]), "test": _v2_heave([6.0, 7.0], [16.0, 20.0])},
+    "medium": {"train": _v2_heave([6.0, 8.0], [16.0, 20.0]), "test": _v2_heave([8.0, 9.0], [16.0, 20.0])},
+    "hard": {"train": _v2_heave([8.0, 10.0], [16.0, 20.0]), "test": _v2_heave([10.0, 11.0], [16.0, 20.0])},
 }

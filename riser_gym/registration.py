@@ -50,17 +50,21 @@ RESIDUAL_ENV_IDS = {env_id: dict(ENV_IDS[base]) for env_id, base in RESIDUAL_OF.
 SUITE_BASE_ID = "RiserVessel3DRandom-v1"
 
 
-def suite_env_ids() -> dict[str, dict]:
+def suite_env_ids(version: int | None = None) -> dict[str, dict]:
     """The task suite's ids and their registered kwargs (:mod:`riser_gym.scenarios`): the
-    random task's, plus the scenario and level."""
+    random task's, plus the scenario and level, and for version 2 ``suite_version=2`` (version
+    1's kwargs are those its results were recorded with). ``version``: 1 or 2; ``None``, both
+    (v1's ids first)."""
     from riser_gym import scenarios
 
     base = ENV_IDS[SUITE_BASE_ID]
-    return {
-        scenarios.suite_id(scenario, level): {**base, "scenario": scenario, "level": level}
-        for scenario in scenarios.SCENARIOS
-        for level in scenarios.LEVELS
-    }
+    out = {}
+    for v in scenarios.VERSIONS if version is None else (version,):
+        tag = {} if v == 1 else {SUITE_VERSION: v}
+        for scenario, levels in scenarios.suite(v).items():
+            for level, env_id in levels.items():
+                out[env_id] = {**base, "scenario": scenario, "level": level, **tag}
+    return out
 
 
 def task_ids() -> tuple[str, ...]:
@@ -73,8 +77,12 @@ def task_ids() -> tuple[str, ...]:
 #: the task then refuses kwargs that would make it another task under that id
 #: (:func:`check_registered_kwargs`).
 REGISTERED_ID = "registered_id"
+#: The kwarg naming the suite's version whose tables a scenario's level reads (1 where absent).
+SUITE_VERSION = "suite_version"
 #: The kwargs that say which scenario a task is: an id without them is a base task (no scenario).
-SCENARIO_KWARGS = ("scenario", "level")
+SCENARIO_KWARGS = ("scenario", "level", SUITE_VERSION)
+#: What an id without them fixes them to: no scenario, no level, suite version 1.
+_SCENARIO_DEFAULTS = {"scenario": None, "level": None, SUITE_VERSION: 1}
 
 
 def registered_kwargs(env_id: str) -> dict:
@@ -94,11 +102,12 @@ def made_kwargs(env_id: str, kwargs: dict | None = None) -> dict:
 
 def check_registered_kwargs(env_id: str, given: dict) -> None:
     """A one-line ``ValueError`` where ``given`` (a task's kwargs, as passed) changes a kwarg that
-    ``env_id``'s registration fixes: its registered kwargs, and for every id its scenario and level
-    (a base task has none). ``gym.make(<suite id>, scenario="heave")`` would otherwise build another
+    ``env_id``'s registration fixes: its registered kwargs, and for every id its scenario, level
+    and suite version (a base task has no scenario nor level; a v1 id and a base task version 1).
+    ``gym.make(<suite id>, scenario="heave")`` would otherwise build another
     task under the id, and every result recorded under it would be wrong. Kwargs the registration
     leaves free (``split``, ``n_elements``, the weights, ...) are not checked here."""
-    fixed = {**dict.fromkeys(SCENARIO_KWARGS), **registered_kwargs(env_id)}
+    fixed = {**_SCENARIO_DEFAULTS, **registered_kwargs(env_id)}
     for name, value in fixed.items():
         if name in given and given[name] != value:
             raise ValueError(

@@ -44,6 +44,7 @@ from riser_gym.checks import check_number
 
 __all__ = [
     "LEVELS",
+    "LEVELS_V2",
     "PROFILES",
     "WakeCurrent",
     "WakeOscillator",
@@ -345,6 +346,60 @@ LEVELS = {
                 "heading": [-math.pi, math.pi],
                 "step_fraction": [0.6, 0.9],
             }
+        },
+    },
+}
+
+
+#: Version 2 of the VIV levels (issue 34; :mod:`riser_gym.scenarios`): charged on the vibration
+#: about the mean shape (``displacement_reference="mean_shape"``: the bending displacement off the
+#: chord, less the mean drag's static bow; :mod:`riser_gym.envs.costs`), so that the mean drag's
+#: uncontrollable bow is not the score, in currents that lock the riser's second transverse mode
+#: (2.45 rad/s on the nominal plant, ``Omega = 2.51 U`` rad/s: ``U`` near 0.97 m/s), the riser
+#: mode with the largest participation at the top (its top displacement over its largest, 0.016;
+#: the third's 0.008, the fourth's 0.006: ``python -m results.studies.mechanism.participation``).
+#: Easy: a sheared current whose upper part locks the mode; medium: the stepped current, the
+#: lower half or more locked; hard: a uniform current at the mode's lock-in speed, the whole
+#: riser locked. The test splits take the speeds above the training ones (and deeper steps).
+LEVELS_V2 = {
+    "easy": {
+        "train": {
+            "viv": {"profile": "sheared", "speed": [1.1, 1.3], "heading": [-math.pi, math.pi]},
+            "displacement_reference": "mean_shape",
+        },
+        "test": {
+            "viv": {"profile": "sheared", "speed": [1.3, 1.4], "heading": [-math.pi, math.pi]},
+            "displacement_reference": "mean_shape",
+        },
+    },
+    "medium": {
+        "train": {
+            "viv": {
+                "profile": "stepped",
+                "speed": [0.9, 1.0],
+                "heading": [-math.pi, math.pi],
+                "step_fraction": [0.5, 0.8],
+            },
+            "displacement_reference": "mean_shape",
+        },
+        "test": {
+            "viv": {
+                "profile": "stepped",
+                "speed": [1.0, 1.05],
+                "heading": [-math.pi, math.pi],
+                "step_fraction": [0.6, 0.9],
+            },
+            "displacement_reference": "mean_shape",
+        },
+    },
+    "hard": {
+        "train": {
+            "viv": {"profile": "uniform", "speed": [0.9, 1.0], "heading": [-math.pi, math.pi]},
+            "displacement_reference": "mean_shape",
+        },
+        "test": {
+            "viv": {"profile": "uniform", "speed": [1.0, 1.05], "heading": [-math.pi, math.pi]},
+            "displacement_reference": "mean_shape",
         },
     },
 }

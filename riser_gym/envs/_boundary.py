@@ -62,6 +62,8 @@ def _observe_and_score_env(
     inverse_scales,
     bound,
     node_weights,
+    chord,
+    reference,
     action,
     previous_action,
     has_previous_action,
@@ -85,11 +87,18 @@ def _observe_and_score_env(
     # The running sum keeps its order (its rounding); the largest |x| is the same in any order
     # (a finite state has no NaN; a non-finite one's is replaced by end_period), so each node's
     # three directions are compared off the running chain.
+    # The charged displacement is x less the chord's share of the top, x(l) chord, less the
+    # reference shape; a task charging from rest has chord = reference = 0, and x - 0 * x - 0 is
+    # x to the bit (a non-finite x is replaced by end_period).
     mean_square = 0.0
     largest = 0.0
+    top_p, top_q, top_r = x[e, 0, m - 1], x[e, 1, m - 1], x[e, 2, m - 1]
     for j in range(m):
         p, q, r = x[e, 0, j], x[e, 1, j], x[e, 2, j]
-        mean_square += node_weights[j] * (p**2 + q**2 + r**2)
+        dp = p - top_p * chord[j] - reference[e, 0, j]
+        dq = q - top_q * chord[j] - reference[e, 1, j]
+        dr = r - top_r * chord[j] - reference[e, 2, j]
+        mean_square += node_weights[j] * (dp**2 + dq**2 + dr**2)
         largest = max(largest, max(abs(p), max(abs(q), abs(r))))
     effort = 0.0
     change = 0.0
@@ -118,6 +127,8 @@ def observe_and_score(
     inverse_scales,
     bound,
     node_weights,
+    chord,
+    reference,
     action,
     previous_action,
     has_previous_action,
@@ -135,7 +146,9 @@ def observe_and_score(
     * ``observation[e] = clip((sample, rates) * inverse_scales, -bound, bound)`` (float32,
       NaN to 0);
     * ``costs[e] = (w_x * mean_square, w_u |a|^2, w_du |a - a_prev|^2, mean_square)`` with
-      ``weights = (w_x, w_u, w_du)``, no rate term where ``has_previous_action[e]`` is false;
+      ``weights = (w_x, w_u, w_du)``, ``mean_square`` that of ``x - x(l) chord - reference[e]``
+      (``chord`` ``(N + 1,)`` and ``reference`` ``(n, 3, N + 1)`` zero: of ``x``), no rate term
+      where ``has_previous_action[e]`` is false;
       then ``previous_action[e] = a`` and ``has_previous_action[e] = True``;
     * ``max_abs[e]``: the largest ``|x|`` over nodes and directions; ``top[e]``: the exact
       (noise-free) top displacement and slope.
@@ -153,6 +166,8 @@ def observe_and_score(
                 inverse_scales,
                 bound,
                 node_weights,
+                chord,
+                reference,
                 action,
                 previous_action,
                 has_previous_action,
@@ -227,6 +242,8 @@ def _end_period_batch(
     inverse_scales,
     bound,
     node_weights,
+    chord,
+    reference,
     action,
     previous_action,
     has_previous_action,
@@ -252,7 +269,7 @@ def _end_period_batch(
     parts,
 ):
     """A control period's end for every env ``e``: :func:`observe_and_score` where ``active[e]``
-    (its first eighteen arguments), then the episode end and the bill (the rest):
+    (its first twenty arguments), then the episode end and the bill (the rest):
 
     * ``elapsed_steps[e] += 1``; ``truncated[e]``: ``elapsed_steps[e] >= max_episode_steps``
       (never where ``max_episode_steps`` is 0);
@@ -284,6 +301,8 @@ def _end_period_batch(
                 inverse_scales,
                 bound,
                 node_weights,
+                chord,
+                reference,
                 action,
                 previous_action,
                 has_previous_action,

@@ -38,7 +38,7 @@ import numpy as np
 
 from riser_gym.checks import check_number
 
-__all__ = ["LEVELS", "Actuator", "ActuatorModel", "limit_and_lag"]
+__all__ = ["LEVELS", "LEVELS_V2", "Actuator", "ActuatorModel", "limit_and_lag"]
 
 #: Allowed ranges of :class:`ActuatorModel`'s fields.
 MAX_TIME_CONSTANT = 1.0e3  # [s], of ``lag``
@@ -162,3 +162,9 @@ LEVELS = {
         "test": {"actuator": {"saturation": 0.4, "rate_limit": 0.2, "lag": 1.0, "delay": 2.0}},
     },
 }
+
+
+#: Version 2 of the levels (issue 34; :mod:`riser_gym.scenarios`): version 1's, unchanged; the
+#: suite's criterion on the hard level (the mechanism off lowers the best design's cost by at least
+#: 20 %) is measured by ``python -m results.studies.mechanism.criterion`` (docs/suite.md).
+LEVELS_V2 = LEVELS

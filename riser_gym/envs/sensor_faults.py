@@ -48,7 +48,7 @@ import numpy as np
 from riser_gym.checks import check_number
 from riser_gym.measurements import VALIDITY_MASK_SIZE
 
-__all__ = ["LEVELS", "SENSOR_COUNT", "SensorFaultState", "SensorFaults"]
+__all__ = ["LEVELS", "LEVELS_V2", "SENSOR_COUNT", "SensorFaultState", "SensorFaults"]
 
 #: The sampled sensors: laser displacement sensors on p, q, r, then the three inclinometers.
 SENSOR_COUNT = VALIDITY_MASK_SIZE
@@ -221,3 +221,9 @@ LEVELS = {
         },
     },
 }
+
+
+#: Version 2 of the levels (issue 34; :mod:`riser_gym.scenarios`): version 1's, unchanged; the
+#: suite's criterion on the hard level (the mechanism off lowers the best design's cost by at least
+#: 20 %) is measured by ``python -m results.studies.mechanism.criterion`` (docs/suite.md).
+LEVELS_V2 = LEVELS

@@ -85,6 +85,8 @@ TERMINATION_REASONS = {code: reason for reason, code in TERMINATION_CODES.items(
 #: of the space; inside the displacement limit the scaled signals of a controlled riser stay
 #: far below it (order one on the paper's case).
 OBSERVATION_BOUND = 100.0
+#: What the displacement cost measures the riser from (:class:`TaskConfig`'s ``displacement_reference``).
+DISPLACEMENT_REFERENCES = ("rest", "mean_shape")
 #: The scalar entries of a step's ``info``, in the order :func:`._boundary.end_period` writes them.
 _PARTS = (*COST_KEYS, "mean_square_displacement", "max_displacement", "time")
 
@@ -137,6 +139,15 @@ class TaskConfig:
         rate_weight: ``w_du`` on ``|action - previous action|^2`` (none on an episode's first
             step, which has no previous command). The defaults make the paper's adaptive law
             beat zero control and charge the sgn law's chattering (docs/environments.md).
+        displacement_reference: what the displacement cost measures the riser from: ``"rest"``
+            (the default; the v1 tasks) the straight riser at rest, ``x``; ``"mean_shape"`` (the
+            v2 VIV tasks) the vibration about the episode's mean shape, ``x - x(l) s / l -
+            x_bow``: the riser's displacement off its chord (the straight line from the seabed
+            pin to the top, a rigid rotation that bends nothing) less the static bow of the
+            episode's mean drag off that chord (:func:`riser_gym.envs.costs.static_bow`, known at
+            reset from the drawn current). A riser at rest in its static shape under the mean
+            drag, whatever constant force holds its top, costs zero; only vibration (the bending
+            the stress ranges of DNV-RP-F204's fatigue come from) is charged.
         displacement_limit: an episode terminates when any node is further than this [m] from
             rest in any direction; the terminating step, and every step left to the time limit,
             costs ``displacement_weight * displacement_limit^2`` (module docstring).
@@ -150,6 +161,9 @@ class TaskConfig:
         level: ``"easy"``, ``"medium"`` or ``"hard"`` (with a scenario only).
         split: ``"train"`` (the default) or ``"test"``: the scenario's training conditions or its
             disjoint held-out ones (with a scenario only).
+        suite_version: the suite's version whose level tables the scenario reads
+            (:data:`riser_gym.scenarios.VERSIONS`: 1, the default, each scenario module's
+            ``LEVELS``; 2, its ``LEVELS_V2``, which also has the composite ``"offshore"``).
         registered_id: the riser task id these kwargs were registered under (``gym.make``
             passes it; ``None``: built without an id). A kwarg that the id's registration fixes
             (its scenario, level and registered kwargs) given another value is refused
@@ -201,9 +215,11 @@ class TaskConfig:
     sensor_faults: SensorFaults | None = None
     viv: WakeCurrent | None = None
     heave: HeaveTension | None = None
+    displacement_reference: str = "rest"
     scenario: str | None = None
     level: str | None = None
     split: str = "train"
+    suite_version: int = 1
     registered_id: str | None = None
 
     def __post_init__(self) -> None:
@@ -233,6 +249,11 @@ class TaskConfig:
         ):
             if not isinstance(value, str):
                 raise ValueError(f"{name} must be given by name (a str), got {value!r}")
+        if self.displacement_reference not in DISPLACEMENT_REFERENCES:
+            raise ValueError(
+                f"displacement_reference must be one of {list(DISPLACEMENT_REFERENCES)}, "
+                f"got {self.displacement_reference!r}"
+            )
         resolve_vessel_disturbance(self.vessel_disturbance)
         resolve_distributed_load(self.distributed_load)
         limits = tuple(self.force_limits) if isinstance(self.force_limits, (list, tuple)) else ()
@@ -267,18 +288,26 @@ class TaskConfig:
                 object.__setattr__(self, name, steps)
         if self.actuator is not None:
             self.actuator.delay_periods(self.control_dt)
+        if self.displacement_reference == "mean_shape" and self.viv is None:
+            raise ValueError(
+                "displacement_reference='mean_shape' needs the viv scenario: its drawn current's mean drag is the "
+                "mean shape's load"
+            )
 
     def _resolve_scenario(self) -> None:
         """Install the scenario's settings for its level and split (:mod:`riser_gym.scenarios`)."""
         from riser_gym import scenarios
 
         if self.scenario is None:
-            if self.level is not None or self.split != "train":
-                raise ValueError(f"level and split need a scenario, got level={self.level!r}, split={self.split!r}")
+            if self.level is not None or self.split != "train" or self.suite_version != 1:
+                raise ValueError(
+                    f"level, split and suite_version need a scenario, got level={self.level!r}, "
+                    f"split={self.split!r}, suite_version={self.suite_version!r}"
+                )
             return
         if self.level is None:
             raise ValueError(f"scenario {self.scenario!r} needs a level, one of {list(scenarios.LEVELS)}")
-        settings = scenarios.scenario_kwargs(self.scenario, self.level, self.split)
+        settings = scenarios.scenario_kwargs(self.scenario, self.level, self.split, self.suite_version)
         defaults = {
             name: f.default_factory() if f.default is MISSING else f.default
             for name, f in self.__dataclass_fields__.items()
@@ -286,7 +315,8 @@ class TaskConfig:
         for name, value in settings.items():
             if getattr(self, name) != defaults[name]:
                 raise ValueError(
-                    f"{name} is set by scenario {self.scenario!r} (level {self.level!r}, split {self.split!r}); "
+                    f"{name} is set by scenario {self.scenario!r} (level {self.level!r}, split {self.split!r}, "
+                    f"suite v{self.suite_version}); "
                     "pass either the scenario or the field"
                 )
             object.__setattr__(self, name, value)
@@ -361,6 +391,7 @@ class RiserTask:
         self._node_weights = np.full(config.n_elements + 1, 1.0 / config.n_elements)
         self._node_weights[[0, -1]] *= 0.5
         self._cost_weights = np.array([config.displacement_weight, config.effort_weight, config.rate_weight])
+        self._new_displacement_reference()
         self._limit_cost = config.displacement_weight * config.displacement_limit**2
         self._all = np.ones(num_envs, dtype=bool)
         self._no_noise = np.zeros((num_envs, 6))
@@ -380,6 +411,36 @@ class RiserTask:
         self._all_valid = np.ones((n, SENSOR_COUNT), dtype=bool)
         self.observation_size = OBSERVATION_SIZE + (SENSOR_COUNT if self._faults is not None else 0)
 
+    def _new_displacement_reference(self) -> None:
+        """The chord ``(N + 1,)`` and the per-env reference shapes ``(num_envs, 3, N + 1)`` the
+        displacement cost is measured from (zeros: from rest; :class:`TaskConfig`'s
+        ``displacement_reference``); a ``"mean_shape"`` task sets each env's bow at its reset."""
+        nodes = self.config.n_elements + 1
+        about_mean = self.config.displacement_reference == "mean_shape"
+        self._chord = np.linspace(0.0, 1.0, nodes) if about_mean else np.zeros(nodes)
+        self._reference = np.zeros((self.num_envs, 3, nodes))
+
+    def mean_shape(self, ids=None) -> np.ndarray:
+        """``(k, 3, N + 1)``: the static bow [m] each env's displacement cost is measured from (off
+        the chord; zero for a task charging from rest), for envs ``ids`` (all where ``None``)."""
+        ids = np.arange(self.num_envs) if ids is None else np.asarray(ids, dtype=np.int64)
+        return self._reference[ids].copy()
+
+    def _set_mean_shape(self, ids: np.ndarray) -> None:
+        """The static bow of each env's drawn wake current's mean drag (:func:`.costs.static_bow`,
+        on its drawn plant's tension and bending stiffness), along the current's heading."""
+        from riser_gym import _layout as L
+        from riser_gym.envs.costs import static_bow
+
+        for e in ids:
+            wake, params = self.sim.wakes[e], self.sim.params[e]
+            self._reference[e] = 0.0
+            if wake is None:
+                continue
+            bow = static_bow(self.sim._wake_coef[e, L.WAKE_DRAG], params.T, params.EI, self.sim.h)
+            self._reference[e, 0] = math.cos(wake.heading) * bow
+            self._reference[e, 1] = math.sin(wake.heading) * bow
+
     def _new_sample_ring(self) -> None:
         """The last ``observation_window + 1`` samples of each env (a ring; used where the window
         is > 1)."""
@@ -395,6 +456,8 @@ class RiserTask:
             self._period_steps = self.sim.steps_for(self.config.control_dt)
         if "_all_valid" not in state:  # pickled before the actuator and sensor-fault models
             self._new_scenario_state()
+        if "_chord" not in state:  # pickled before the displacement reference (a task charging from rest)
+            self._new_displacement_reference()
 
     def _noise(self, envs, rngs: Sequence[np.random.Generator]) -> np.ndarray:
         """Sensor noise ``(num_envs, 6)`` [m, 1] on the sampled displacement and slope of ``envs``."""
@@ -427,6 +490,8 @@ class RiserTask:
             self._inverse_scales,
             OBSERVATION_BOUND,
             self._node_weights,
+            self._chord,
+            self._reference,
             action,
             self._previous_action,
             self._has_previous_action,
@@ -516,6 +581,8 @@ class RiserTask:
         if options.get("displacement") is not None:
             displacement = options["displacement"]
         self.sim.reset(displacement=displacement, velocity=options.get("velocity"), env_ids=ids, wake=wake)
+        if self.config.displacement_reference == "mean_shape":
+            self._set_mean_shape(ids)
         active = np.zeros(self.num_envs, dtype=bool)
         active[ids] = True
         self._stored[ids] = 0  # the reset sample is the first of the episode

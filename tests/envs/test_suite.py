@@ -13,6 +13,8 @@ from riser_gym.envs.task import TaskConfig
 from riser_gym.registration import REGISTERED_ID, SUITE_BASE_ID, registered_kwargs, suite_env_ids
 
 SUITE = [(s, level, env_id) for s, levels in riser_gym.suite().items() for level, env_id in levels.items()]
+#: Version 2's ids (issue 34): the four scenarios' v2 levels and the composite offshore family.
+SUITE_V2 = [(s, level, env_id) for s, levels in riser_gym.suite(2).items() for level, env_id in levels.items()]
 #: A short episode keeps the checks cheap; the models' physics is tested in their own modules.
 SHORT = {"max_episode_steps": 30}
 
@@ -24,11 +26,47 @@ def test_suite_lists_four_scenarios_at_three_levels_all_registered():
         assert list(levels) == list(scenarios.LEVELS) == ["easy", "medium", "hard"]
     flat = [env_id for levels in ids.values() for env_id in levels.values()]
     assert len(set(flat)) == len(flat) == 12
-    assert set(flat) == set(suite_env_ids())
+    assert set(flat) == set(suite_env_ids(1))
     base = registered_kwargs(SUITE_BASE_ID)
     for scenario, level, env_id in SUITE:
         assert registered_kwargs(env_id) == {**base, "scenario": scenario, "level": level}
         assert gym.spec(env_id).kwargs == {**base, "scenario": scenario, "level": level, REGISTERED_ID: env_id}
+
+
+def test_suite_v2_has_the_four_scenarios_and_offshore_beside_v1():
+    """v2's ids are registered beside v1's (kept, so that committed results stay reproducible),
+    each with ``suite_version=2``; v1's registered kwargs are unchanged (no ``suite_version``)."""
+    ids = riser_gym.suite(2)
+    assert list(ids) == [*scenarios.SCENARIOS, "offshore"]
+    flat = [env_id for levels in ids.values() for env_id in levels.values()]
+    assert len(set(flat)) == len(flat) == 15 and all(env_id.endswith("-v2") for env_id in flat)
+    assert set(suite_env_ids()) == set(suite_env_ids(1)) | set(flat)
+    assert ids["offshore"]["hard"] == "RiserOffshoreHard-v2"
+    base = registered_kwargs(SUITE_BASE_ID)
+    for scenario, level, env_id in SUITE_V2:
+        expected = {**base, "scenario": scenario, "level": level, "suite_version": 2}
+        assert registered_kwargs(env_id) == expected
+        assert gym.spec(env_id).kwargs == {**expected, REGISTERED_ID: env_id}
+        config = gym.make(env_id, n_elements=20).unwrapped.config
+        assert config.suite_version == 2 and config.registered_id == env_id
+    assert "suite_version" not in registered_kwargs("RiserVIVHard-v1")
+    with pytest.raises(ValueError, match=r"suite_version must be one of \[1, 2\], got 3"):
+        riser_gym.suite(3)
+
+
+def test_offshore_is_every_scenario_at_once_on_each_split():
+    """Each offshore level and split is the union of the four scenarios' v2 settings there."""
+    for level in scenarios.LEVELS:
+        for split in scenarios.SPLITS:
+            union = {}
+            for scenario in scenarios.SCENARIOS:
+                union.update(scenarios.scenario_kwargs(scenario, level, split, 2))
+            assert scenarios.scenario_kwargs("offshore", level, split, 2) == union
+            config = TaskConfig(scenario="offshore", level=level, split=split, suite_version=2)
+            assert None not in (config.viv, config.heave, config.actuator, config.sensor_faults)
+            assert config.displacement_reference == "mean_shape"
+    with pytest.raises(ValueError, match="scenario must be one of .* in suite v1, got 'offshore'"):
+        TaskConfig(scenario="offshore", level="hard")
 
 
 @pytest.mark.parametrize(
@@ -42,6 +80,11 @@ def test_suite_lists_four_scenarios_at_three_levels_all_registered():
         ("RiserVessel3D-v1", {"scenario": "actuator", "level": "easy"}),
         ("RiserVessel3DRandom-v1", {"slope_noise": 0.0}),
         ("RiserVessel3DRandomResidual-v1", {"scenario": "viv", "level": "hard"}),
+        ("RiserVIVHard-v2", {"suite_version": 1}),
+        ("RiserOffshoreHard-v2", {"scenario": "viv"}),
+        ("RiserOffshoreEasy-v2", {"level": "hard"}),
+        ("RiserHeaveHard-v1", {"suite_version": 2}),
+        ("RiserVessel3DRandom-v1", {"suite_version": 2}),
     ],
 )
 def test_a_registered_id_refuses_kwargs_that_make_it_another_task(env_id, kwargs):
@@ -74,7 +117,7 @@ def test_the_free_kwargs_and_the_registered_values_pass_and_the_classes_build_an
         registered_kwargs("RiserBogus-v1")
 
 
-@pytest.mark.parametrize(("scenario", "level", "env_id"), SUITE, ids=[env_id for *_, env_id in SUITE])
+@pytest.mark.parametrize(("scenario", "level", "env_id"), SUITE + SUITE_V2, ids=[i for *_, i in SUITE + SUITE_V2])
 def test_every_suite_task_passes_both_checkers_on_both_splits(scenario, level, env_id):
     from gymnasium.utils.env_checker import check_env
     from stable_baselines3.common.env_checker import check_env as sb3_check_env
@@ -101,7 +144,7 @@ def _rollout(env_id: str, seed: int, split: str) -> tuple[np.ndarray, np.ndarray
     return np.array(observations), np.array(rewards)
 
 
-@pytest.mark.parametrize(("scenario", "level", "env_id"), SUITE, ids=[env_id for *_, env_id in SUITE])
+@pytest.mark.parametrize(("scenario", "level", "env_id"), SUITE + SUITE_V2, ids=[i for *_, i in SUITE + SUITE_V2])
 def test_every_suite_task_is_deterministic_given_a_seed(scenario, level, env_id):
     first = _rollout(env_id, 20_000, "test")
     second = _rollout(env_id, 20_000, "test")
@@ -131,7 +174,7 @@ def test_scenario_arguments_are_checked():
         TaskConfig(scenario="viv", level="hard", split="validation")
     with pytest.raises(ValueError, match="needs a level"):
         TaskConfig(scenario="viv")
-    with pytest.raises(ValueError, match="level and split need a scenario"):
+    with pytest.raises(ValueError, match="level, split and suite_version need a scenario"):
         TaskConfig(split="test")
     field = next(iter(scenarios.scenario_kwargs("actuator", "hard")))
     with pytest.raises(ValueError, match=f"{field} is set by scenario 'actuator'"):
