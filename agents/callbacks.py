@@ -61,6 +61,8 @@ def random_state(model) -> dict:
     state = {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "random": random.getstate()}  # noqa: NPY002
     if getattr(model.action_space, "_np_random", None) is not None:
         state["action_space"] = model.action_space.np_random.bit_generator.state
+    if hasattr(model, "key"):  # SBX: JAX's explicit keys (the updates', the policy's, its exploration noise's)
+        state["jax"] = {"key": model.key, "policy": model.policy.key, "noise": model.policy.noise_key}
     return state
 
 
@@ -70,6 +72,8 @@ def set_random_state(model, state: dict) -> None:
     random.setstate(state["random"])
     if "action_space" in state:
         model.action_space.np_random.bit_generator.state = state["action_space"]
+    if "jax" in state:
+        model.key, model.policy.key, model.policy.noise_key = (state["jax"][k] for k in ("key", "policy", "noise"))
 
 
 def atomic_model_save(model, path: Path) -> None:

@@ -18,6 +18,7 @@ __all__ = [
     "OFF_POLICY",
     "PRIVILEGED_CRITIC",
     "POLICIES",
+    "SBX_ALGORITHMS",
     "check_hyperparameters",
     "default_hyperparameters",
     "parse_overrides",
@@ -93,13 +94,85 @@ class TD3Config:
     net_arch: tuple[int, ...]
 
 
-ALGORITHMS = {"ppo": PPOConfig, "ppo_lstm": PPOLSTMConfig, "sac": SACConfig, "td3": TD3Config}
+@dataclass(frozen=True)
+class SBXSACConfig:
+    """SBX's SAC (JAX; the ``[jax]`` extra). Its actor always squashes with tanh and learns its
+    log std as an output of the network, so it has no ``log_std_init``; ``use_sde`` holds the
+    exploration noise for ``sde_sample_freq`` steps (SBX's stand-in for gSDE), not a
+    state-dependent noise matrix."""
+
+    learning_rate: float
+    qf_learning_rate: float  # the critic's step size (``learning_rate`` if not set)
+    buffer_size: int
+    learning_starts: int
+    batch_size: int
+    tau: float
+    gamma: float
+    train_freq: int
+    gradient_steps: int  # per vector step
+    policy_delay: int  # critic updates per actor update
+    ent_coef: str  # see SACConfig
+    target_entropy: float
+    use_sde: bool
+    sde_sample_freq: int
+    net_arch: tuple[int, ...]  # a policy keyword, the actor's and each critic's
+
+
+@dataclass(frozen=True)
+class SBXTQCConfig(SBXSACConfig):
+    """SBX's TQC: SAC with a distributional critic, its target the quantiles of all critics
+    less each critic's top ones (overestimation control)."""
+
+    n_quantiles: int  # a policy keyword, per critic
+    top_quantiles_to_drop_per_net: int
+
+
+@dataclass(frozen=True)
+class SBXCrossQConfig:
+    """SBX's CrossQ: SAC without target networks, batch renormalisation in actor and critic,
+    the current and next batch through the critic at once (Bhatt et al. 2024). Its defaults are
+    a [1024, 1024] critic; this task's size is chosen in ``agents/hyperparams/sbx_crossq.yml``."""
+
+    learning_rate: float
+    qf_learning_rate: float
+    buffer_size: int
+    learning_starts: int
+    batch_size: int
+    gamma: float
+    train_freq: int
+    gradient_steps: int
+    policy_delay: int
+    ent_coef: str
+    target_entropy: float
+    use_sde: bool
+    sde_sample_freq: int
+    net_arch: tuple[int, ...]  # a policy keyword: the actor's
+    critic_net_arch: tuple[int, ...]  # a policy keyword: each critic's
+
+
+ALGORITHMS = {
+    "ppo": PPOConfig,
+    "ppo_lstm": PPOLSTMConfig,
+    "sac": SACConfig,
+    "td3": TD3Config,
+    "sbx_sac": SBXSACConfig,
+    "sbx_tqc": SBXTQCConfig,
+    "sbx_crossq": SBXCrossQConfig,
+}
 #: The algorithms with a replay buffer (the others learn from rollouts of the current policy).
-OFF_POLICY = ("sac", "td3")
+OFF_POLICY = ("sac", "td3", "sbx_sac", "sbx_tqc", "sbx_crossq")
 #: The algorithms that take a privileged critic (:mod:`agents.privileged`): an on-policy and an off-policy one.
 PRIVILEGED_CRITIC = ("ppo", "sac")
+#: The algorithms of SBX (JAX, the ``[jax]`` extra): their parameters and random keys are JAX's.
+SBX_ALGORITHMS = ("sbx_sac", "sbx_tqc", "sbx_crossq")
 #: The SB3 policy of each algorithm (rl-zoo3's ``policy`` key of a recipe entry).
-POLICIES = {"ppo": "MlpPolicy", "ppo_lstm": "MlpLstmPolicy", "sac": "MlpPolicy", "td3": "MlpPolicy"}
+POLICIES = {
+    "ppo": "MlpPolicy",
+    "ppo_lstm": "MlpLstmPolicy",
+    "sac": "MlpPolicy",
+    "td3": "MlpPolicy",
+    **dict.fromkeys(SBX_ALGORITHMS, "MlpPolicy"),
+}
 
 
 def default_hyperparameters(algo: str, env_id: str, residual: bool = False) -> dict:
@@ -193,8 +266,16 @@ _RANGES = {
     "policy_delay": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
     "lstm_hidden_size": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
     "n_lstm_layers": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "qf_learning_rate": (lambda v: _finite(v) and v > 0, "a finite number > 0"),
+    "n_quantiles": (lambda v: _whole(v) and v >= 1, "an integer >= 1"),
+    "top_quantiles_to_drop_per_net": (lambda v: _whole(v) and v >= 0, "an integer >= 0"),
+    "critic_net_arch": (
+        lambda v: len(v) >= 1 and all(_whole(n) and n >= 1 for n in v),
+        "one or more layer sizes >= 1",
+    ),
 }
-_RANGES_BY_ALGO = {"sac": {"ent_coef": (_sac_ent_coef, "'auto', 'auto_<initial value > 0>' or a number >= 0")}}
+_SAC_ENT_COEF = {"ent_coef": (_sac_ent_coef, "'auto', 'auto_<initial value > 0>' or a number >= 0")}
+_RANGES_BY_ALGO = {"sac": _SAC_ENT_COEF, **dict.fromkeys(SBX_ALGORITHMS, _SAC_ENT_COEF)}
 
 
 def check_hyperparameters(algo: str, values: dict) -> None:

@@ -140,12 +140,12 @@ def restore(config: RunConfig, run_dir: str | Path, checkpoint, venv):
     with ``venv``'s state and the random generators set as they were: the run continues exactly."""
     from agents.callbacks import set_random_state
     from agents.checkpoints import set_env_state
-    from agents.factory import algorithm_class
+    from agents.factory import load_model
 
-    model = algorithm_class(config.algo).load(
+    model = load_model(
+        config.algo,
         checkpoint.part(rundir.CHECKPOINT_MODEL),
         env=venv,
-        device="cpu",
         tensorboard_log=str(Path(run_dir) / rundir.TENSORBOARD),
         force_reset=False,
     )
@@ -158,10 +158,10 @@ def restore(config: RunConfig, run_dir: str | Path, checkpoint, venv):
 
 def load_model(config: RunConfig, run_dir: str | Path, model_path: str | Path | None = None):
     """The trained model of the run (its best policy, :meth:`RunDir.best_policy`, or ``model_path``)."""
-    from agents.factory import algorithm_class
+    from agents import factory
 
     path, _ = RunDir(run_dir).best_policy(model_path)
-    return algorithm_class(config.algo).load(path, device="cpu")
+    return factory.load_model(config.algo, path)
 
 
 def _newest_checkpoint(run: RunDir):

@@ -11,7 +11,7 @@ from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.noise import NormalActionNoise
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecFrameStack, VecMonitor, VecNormalize
 
-from agents.config import ALGORITHMS, POLICIES
+from agents.config import ALGORITHMS, POLICIES, SBX_ALGORITHMS
 from agents.residual import ResidualVecEnv
 from agents.rundir import CONFIG
 from agents.threads import single_threaded_learner
@@ -27,11 +27,13 @@ __all__ = [
     "RatePenaltyVecEnv",
     "check_env_id",
     "check_task_kwargs",
+    "load_model",
     "load_policy",
     "make_model",
     "make_vec_env",
     "model_files",
     "read_run_config",
+    "require_algorithm",
     "zero_init_action_head",
 ]
 
@@ -49,23 +51,63 @@ def __getattr__(name: str):
 
 
 ALGORITHM_CLASSES = {"ppo": PPO, "sac": SAC, "td3": TD3}
-#: Algorithms of sb3-contrib, imported when first used: ``{name: (module, class)}``.
-CONTRIB_ALGORITHMS = {"ppo_lstm": ("sb3_contrib", "RecurrentPPO")}
+#: Algorithms of optional packages, imported when first used: ``{name: (module, class, extra)}``
+#: (the extra of ``pyproject.toml`` that installs the module, :data:`riser_gym.extras.EXTRAS`).
+OPTIONAL_ALGORITHMS = {
+    "ppo_lstm": ("sb3_contrib", "RecurrentPPO", "rl"),
+    **{algo: ("sbx", name, "jax") for algo, name in zip(SBX_ALGORITHMS, ("SAC", "TQC", "CrossQ"), strict=True)},
+}
+
+
+def require_algorithm(algo: str) -> None:
+    """A :class:`riser_gym.extras.MissingExtra` of one line naming the extra (``pip install -e
+    ".[jax]"``) if ``algo``'s package is not installed."""
+    from riser_gym.extras import require
+
+    if algo in OPTIONAL_ALGORITHMS:
+        require(OPTIONAL_ALGORITHMS[algo][2], what=f"--algo {algo}")
+
+
+def _cache_jax_programs() -> None:
+    """Keep JAX's compiled programs on disk (``$XDG_CACHE_HOME/riser-gym/jax``, unless
+    ``JAX_COMPILATION_CACHE_DIR`` names another place), as numba's kernels are: every train.py,
+    evaluate.py and sweep process of an SBX agent compiles the same programs, which took ~20 s of
+    each process's start on 2 loaded cores and half of that from the cache."""
+    import os
+
+    import jax
+
+    if not jax.config.jax_compilation_cache_dir:
+        cache = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "riser-gym" / "jax"
+        jax.config.update("jax_compilation_cache_dir", str(cache))
+    if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ:
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)  # the networks' small programs too
 
 
 def algorithm_class(algo: str):
-    """The SB3 (or sb3-contrib) class of ``algo``."""
+    """The SB3 (or sb3-contrib, or SBX) class of ``algo``."""
     if algo in ALGORITHM_CLASSES:
         return ALGORITHM_CLASSES[algo]
-    if algo in CONTRIB_ALGORITHMS:
+    if algo in OPTIONAL_ALGORITHMS:
         import importlib
 
-        module, name = CONTRIB_ALGORITHMS[algo]
-        try:
-            return getattr(importlib.import_module(module), name)
-        except ImportError as error:
-            raise ImportError(f"algo {algo!r} needs sb3-contrib: pip install sb3-contrib") from error
-    raise ValueError(f"algo must be one of {sorted([*ALGORITHM_CLASSES, *CONTRIB_ALGORITHMS])}, got {algo!r}")
+        require_algorithm(algo)
+        module, name, _ = OPTIONAL_ALGORITHMS[algo]
+        if module == "sbx":
+            _cache_jax_programs()
+        return getattr(importlib.import_module(module), name)
+    raise ValueError(f"algo must be one of {sorted([*ALGORITHM_CLASSES, *OPTIONAL_ALGORITHMS])}, got {algo!r}")
+
+
+def load_model(algo: str, path: str | Path, **kwargs):
+    """The ``algo`` model saved at ``path`` (``kwargs``: SB3's ``load``'s), on the CPU. SBX saves
+    an actor apart from the policy whose exploration noise its ``reset_noise`` resamples, so a
+    loaded SBX actor would resample a copy's and a resumed run explore otherwise: it is linked
+    back to the policy."""
+    model = algorithm_class(algo).load(path, device="cpu", **kwargs)
+    if algo in SBX_ALGORITHMS:
+        model.actor.reset_noise = model.policy.reset_noise
+    return model
 
 
 #: The model-based baselines by name (the one name table, :data:`baselines.residual.BASE_LAWS`).
@@ -251,6 +293,9 @@ def zero_init_action_head(model) -> None:
     For residual RL this starts training exactly at the base law (a random head would add a
     random constant force of up to ``alpha`` times the limits); the head's gradient is not zero,
     so learning starts at once (residual policy learning, Silver et al. 2018)."""
+    if hasattr(model.policy, "actor_state"):  # SBX: a flax actor
+        _zero_init_sbx_mean(model)
+        return
     import torch
 
     if hasattr(model.policy, "action_net"):  # PPO and RecurrentPPO
@@ -264,6 +309,20 @@ def zero_init_action_head(model) -> None:
         head.bias.zero_()
     if isinstance(model, TD3):
         model.actor_target.load_state_dict(model.actor.state_dict())
+
+
+def _zero_init_sbx_mean(model) -> None:
+    """Zero the Dense layer of an SBX actor's mean (the first after its hidden layers; the one
+    after it is the log std's): the tanh of a zero mean is the zero action."""
+    import jax
+    import jax.numpy as jnp
+
+    state = model.policy.actor_state
+    nested = "params" in state.params  # SAC and TQC keep flax's whole variables dict, CrossQ its params
+    layers = state.params["params"] if nested else state.params
+    mean = f"Dense_{len(model.policy.net_arch_pi)}"
+    layers = {**layers, mean: jax.tree.map(jnp.zeros_like, layers[mean])}
+    model.policy.actor_state = state.replace(params={**state.params, "params": layers} if nested else layers)
 
 
 def make_model(
@@ -284,10 +343,20 @@ def make_model(
     hp = dict(hyperparameters)
     single_threaded_learner()
     # the hyperparameters that are policy keywords (those not given are SB3's); foreach: one call
-    # per update for all of a network's tensors instead of a Python loop over them
-    policy_kwargs = {"optimizer_kwargs": {"foreach": True}}
+    # per update for all of a network's tensors instead of a Python loop over them (torch's Adam;
+    # SBX's optax updates are compiled whole)
+    policy_kwargs = {} if algo in SBX_ALGORITHMS else {"optimizer_kwargs": {"foreach": True}}
     if "net_arch" in hp:
         policy_kwargs["net_arch"] = list(hp.pop("net_arch"))
+    if "critic_net_arch" in hp:  # CrossQ: the actor's (SBX's default [256, 256] if not given) and the critics'
+        policy_kwargs["net_arch"] = {
+            "pi": policy_kwargs.get("net_arch", [256, 256]),
+            "qf": list(hp.pop("critic_net_arch")),
+        }
+    if "n_quantiles" in hp:
+        policy_kwargs["n_quantiles"] = hp.pop("n_quantiles")
+    if algo in SBX_ALGORITHMS and not str(hp.get("ent_coef", "auto")).startswith("auto"):
+        hp["ent_coef"] = float(hp["ent_coef"])  # SBX takes a fixed coefficient as a float only
     if "log_std_init" in hp:
         policy_kwargs["log_std_init"] = hp.pop("log_std_init")
     if hp.pop("squash_output", False):
@@ -409,6 +478,6 @@ def load_policy(name: str, env_id: str, n_envs: int, env_kwargs: dict | None = N
         return APGPolicy.load(name, venv), venv
     run_dir, model_path, stats = model_files(name)
     config = RunConfig.load(run_dir)
-    model = algorithm_class(config.algo).load(model_path, device="cpu")
+    model = load_model(config.algo, model_path)
     merged_kwargs = {**config.env_kwargs, **(env_kwargs or {})}
     return evaluation_stack(model, config, n_envs, env_id, merged_kwargs, normalize_stats=stats)

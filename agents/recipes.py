@@ -17,6 +17,7 @@ entry                                                train.py
 ``env_kwargs: {alpha, base, smoothing}`` (residual)  ``--alpha``, ``--base``, ``--smoothing``
 ``env_kwargs`` of the task (``TaskConfig``'s)       ``--env-kwargs`` (given ones win, key by key)
 ``policy_kwargs: "dict(...)"``                       ``--hp log_std_init=... squash_output=... net_arch=...``
+``net_arch={'pi': [...], 'qf': [...]}`` (CrossQ)     ``--hp net_arch=... critic_net_arch=...``
 ``noise_type: normal``, ``noise_std`` (TD3)          ``--hp action_noise_std=...``
 anything else                                        ``--hp key=value``
 ===================================================  ==========================================
@@ -34,7 +35,15 @@ __all__ = ["RECIPE_DIR", "Recipe", "load_recipe", "recipe_key", "recipe_path"]
 RECIPE_DIR = Path(__file__).with_name("hyperparams")
 #: The entry keys that are not model keyword arguments (rl-zoo3 takes them out too).
 _SETTINGS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper", "frame_stack", "env_kwargs")
-_POLICY_KWARGS = ("log_std_init", "squash_output", "net_arch", "lstm_hidden_size", "n_lstm_layers", "shared_lstm")
+_POLICY_KWARGS = (
+    "log_std_init",
+    "squash_output",
+    "net_arch",
+    "lstm_hidden_size",
+    "n_lstm_layers",
+    "shared_lstm",
+    "n_quantiles",
+)
 _RESIDUAL_KWARGS = ("alpha", "base", "smoothing")
 
 
@@ -186,6 +195,11 @@ def load_recipe(algo: str, env_id: str, residual: bool, path: str | Path | None 
         if key not in _POLICY_KWARGS:
             raise ValueError(f"{source}: policy_kwargs {key!r} is not one train.py knows {_POLICY_KWARGS}")
         hyperparameters[key] = value
+    if isinstance(hyperparameters.get("net_arch"), dict):  # {'pi': [...], 'qf': [...]}: the actor's and the critics'
+        arch = hyperparameters.pop("net_arch")
+        if set(arch) != {"pi", "qf"}:
+            raise ValueError(f"{source}: a net_arch dict has the keys pi and qf, got {sorted(arch)}")
+        hyperparameters.update(net_arch=arch["pi"], critic_net_arch=arch["qf"])
     if "noise_type" in hyperparameters:
         if hyperparameters.pop("noise_type") != "normal":
             raise ValueError(f"{source}: noise_type must be 'normal'")

@@ -230,11 +230,16 @@ class RunConfig:
         """Every setting in its range, the task's kwargs built and stepped once: else a
         ``ValueError`` of one line naming the parameter (its ``train.py`` flag) and its range."""
         from agents.config import ALGORITHMS, PRIVILEGED_CRITIC, check_hyperparameters
-        from agents.factory import check_env_id, check_task_kwargs
+        from agents.factory import check_env_id, check_task_kwargs, require_algorithm
         from baselines.residual import BASE_LAWS
+        from riser_gym.extras import MissingExtra
 
         if self.algo not in ALGORITHMS:
             raise ValueError(f"--algo must be one of {sorted(ALGORITHMS)}, got {self.algo!r}")
+        try:
+            require_algorithm(self.algo)
+        except MissingExtra as error:
+            raise ValueError(str(error)) from None
         check_env_id(self.env)
         if not isinstance(self.env_kwargs, dict):
             raise ValueError(f"--env-kwargs must be a JSON object, got {self.env_kwargs!r}")

@@ -13,6 +13,13 @@ passes while collecting, and the gradient updates), and, side by side, the env a
 random actions at the same batch size (the ceiling a learner could reach). Figures, not
 assertions: the machine is shared and noisy.
 
+With several ``--algos``, the last column is each one's env steps/s over the first's, and the
+measurements take turns (each repeat runs every algorithm once), so that a machine's load
+weighs on all alike: SBX's algorithms (JAX, the ``[jax]`` extra) beside SB3's SAC at the same
+envs, decisions, networks and updates (their recipes; CrossQ's critics are its recipe's):
+
+    python benchmarks/training.py --recipe --algos sac sbx_sac sbx_tqc sbx_crossq --steps 32768
+
 ``--baseline`` also trains each with the libraries' default learner settings (torch's and numba's
 default threads, Adam's per-tensor loop) in place of :func:`agents.factory.make_model`'s
 (:func:`agents.threads.single_threaded_learner`, Adam's ``foreach``), which compute the same
@@ -139,8 +146,16 @@ def main(argv=None) -> None:
     )
     parser.add_argument("--repeats", type=int, default=1, help="runs of each measurement; the best is reported")
     args = parser.parse_args(argv)
-    header = f"{'algo':>8} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}"
-    print(header + (f" {'defaults [steps/s]':>19} {'speed-up':>8}" if args.baseline else ""))
+    versus = len(args.algos) > 1
+    header = (
+        f"{'algo':>10} {'n_envs':>6} {'env steps/s':>12} {'env share':>10} {'env alone [steps/s]':>20} {'ratio':>6}"
+    )
+    if args.baseline:
+        header += f" {'defaults [steps/s]':>19} {'speed-up':>8}"
+    if versus:
+        header += f" {'vs ' + args.algos[0]:>10}"
+    print(header)
+    cases = []  # (algo, n_envs, env steps, recipe)
     for algo in args.algos:
         recipe = None
         if args.recipe:
@@ -152,20 +167,27 @@ def main(argv=None) -> None:
             steps = args.steps if on_policy else max(2000, args.steps // 8)  # off-policy is ~10x slower
             if recipe and not on_policy:
                 steps *= recipe.get("action_repeat", 1)  # as many gradient steps as without repeat
-            runs: dict[bool, list[dict]] = {False: [], True: []}
-            for _ in range(args.repeats):
-                for baseline in (True, False) if args.baseline else (False,):
-                    runs[baseline].append(training(algo, n, steps, recipe, baseline=baseline))
-            result = max(runs[False], key=lambda r: r["steps_per_s"])
-            alone = env_alone(n, steps)
-            line = (
-                f"{algo:>8} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
-                f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}"
-            )
-            if args.baseline:
-                before = max(r["steps_per_s"] for r in runs[True])
-                line += f" {before:>19.0f} {result['steps_per_s'] / before:>7.2f}x"
-            print(line, flush=True)
+            cases.append((algo, n, steps, recipe))
+    runs: dict[tuple, list[dict]] = {}
+    for _ in range(args.repeats):  # each repeat runs every case once: a load spike weighs on all alike
+        for algo, n, steps, recipe in cases:
+            for baseline in (True, False) if args.baseline else (False,):
+                runs.setdefault((algo, n, baseline), []).append(training(algo, n, steps, recipe, baseline=baseline))
+    first = None
+    for algo, n, steps, _ in cases:
+        result = max(runs[algo, n, False], key=lambda r: r["steps_per_s"])
+        first = first or result
+        alone = env_alone(n, steps)
+        line = (
+            f"{algo:>10} {n:>6} {result['steps_per_s']:>12.0f} {100 * result['env_share']:>9.0f}% "
+            f"{alone:>20.0f} {result['steps_per_s'] / alone:>6.2f}"
+        )
+        if args.baseline:
+            before = max(r["steps_per_s"] for r in runs[algo, n, True])
+            line += f" {before:>19.0f} {result['steps_per_s'] / before:>7.2f}x"
+        if versus:
+            line += f" {result['steps_per_s'] / first['steps_per_s']:>9.2f}x"
+        print(line, flush=True)
 
 
 if __name__ == "__main__":

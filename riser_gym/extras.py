@@ -24,6 +24,7 @@ EXTRAS: dict[str, tuple[str, ...]] = {
     "distributed": ("ray", "yaml"),
     "clients": ("torchrl", "rl_zoo3"),
     "dev": ("pytest", "ruff"),
+    "jax": ("sbx", "jax"),
 }
 
 

@@ -33,7 +33,15 @@ def test_a_non_editable_install_runs_the_tiny_sweep(tmp_path):
     )
     assert (target / "bin" / "riser-train").is_file() and (target / "bin" / "riser-evaluate").is_file()
     recipes = sorted(path.name for path in (target / "agents" / "hyperparams").glob("*.yml"))
-    assert recipes == ["ppo.yml", "ppo_lstm.yml", "sac.yml", "td3.yml"]  # package data: train.py --recipe reads them
+    assert recipes == [
+        "ppo.yml",
+        "ppo_lstm.yml",
+        "sac.yml",
+        "sbx_crossq.yml",
+        "sbx_sac.yml",
+        "sbx_tqc.yml",
+        "td3.yml",
+    ]  # package data: train.py --recipe reads them
     env = dict(os.environ, PYTHONPATH=str(target), OMP_NUM_THREADS="1")
     where = subprocess.run(
         [

@@ -1,0 +1,63 @@
+# SBX CrossQ (JAX, the [jax] extra: pip install -e ".[jax]") recipes for riser-gym in
+# rl-baselines3-zoo's format (see ppo.yml for how to run them with train.py --recipe).
+# Every hyperparameter is given. Not searched for CrossQ's learning: sbx_sac.yml's settings (SB3
+# SAC's recipes carried over to SBX) with CrossQ's own update (no target networks, so no tau;
+# the actor updated every 3 critic updates, SBX's default) and networks sized for speed on this
+# task: CrossQ's defaults ([256, 256] actor, [1024, 1024] critics) ran at 14 agent steps/s on 8 envs
+# against SB3 SAC's 63 (issue 33's probe); an actor of [64, 64] and critics of CRITIC run at
+# >= 2x SB3 SAC (python benchmarks/training.py --recipe --algos sac sbx_crossq).
+RiserVessel3D-v1: &scratch
+  n_envs: 8
+  n_timesteps: 100000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': False, 'norm_reward': True}"
+  env_wrapper:
+    - riser_gym.wrappers.ActionRepeat:
+        repeat: 10
+    - riser_gym.wrappers.ActionScale:
+        scale: 0.15
+    - riser_gym.wrappers.PreviousAction
+  learning_rate: 1.0e-3
+  qf_learning_rate: 1.0e-3
+  buffer_size: 200000
+  learning_starts: 0
+  batch_size: 256
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  policy_delay: 3
+  ent_coef: auto_0.01
+  target_entropy: -3.0
+  use_sde: true
+  sde_sample_freq: 4
+  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [256, 256]})"
+
+RiserVessel3DRandom-v1:
+  <<: *scratch
+
+# Residual on the adaptive law: sac.yml's residual entry (alpha 0.1, 16 envs, 300k env steps).
+RiserVessel3DResidual-v1: &residual
+  n_envs: 16
+  n_timesteps: 300000
+  policy: MlpPolicy
+  normalize: false
+  env_kwargs:
+    alpha: 0.1
+    base: adaptive
+  learning_rate: 1.0e-3
+  qf_learning_rate: 1.0e-3
+  buffer_size: 200000
+  learning_starts: 2000
+  batch_size: 256
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  policy_delay: 3
+  ent_coef: auto
+  target_entropy: -3.0
+  use_sde: false
+  sde_sample_freq: -1
+  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [256, 256]})"
+
+RiserVessel3DRandomResidual-v1:
+  <<: *residual

@@ -1,0 +1,64 @@
+# SBX TQC (JAX, the [jax] extra: pip install -e ".[jax]") recipes for riser-gym in
+# rl-baselines3-zoo's format (see ppo.yml for how to run them with train.py --recipe).
+# Every hyperparameter is given. Not searched for TQC: sbx_sac.yml's settings (SB3 SAC's recipes
+# carried over to SBX) with TQC's own defaults, 25 quantiles per critic and each critic's top 2
+# dropped from the target.
+RiserVessel3D-v1: &scratch
+  n_envs: 8
+  n_timesteps: 100000
+  policy: MlpPolicy
+  normalize: "{'norm_obs': False, 'norm_reward': True}"
+  env_wrapper:
+    - riser_gym.wrappers.ActionRepeat:
+        repeat: 10
+    - riser_gym.wrappers.ActionScale:
+        scale: 0.15
+    - riser_gym.wrappers.PreviousAction
+  learning_rate: 3.0e-4
+  qf_learning_rate: 3.0e-4
+  buffer_size: 200000
+  learning_starts: 0
+  batch_size: 256
+  tau: 0.005
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  policy_delay: 1
+  ent_coef: auto_0.01
+  target_entropy: -3.0
+  use_sde: true
+  sde_sample_freq: 4
+  top_quantiles_to_drop_per_net: 2
+  policy_kwargs: "dict(net_arch=[64, 64], n_quantiles=25)"
+
+RiserVessel3DRandom-v1:
+  <<: *scratch
+
+# Residual on the adaptive law: sac.yml's residual entry (alpha 0.1, 16 envs, 300k env steps).
+RiserVessel3DResidual-v1: &residual
+  n_envs: 16
+  n_timesteps: 300000
+  policy: MlpPolicy
+  normalize: false
+  env_kwargs:
+    alpha: 0.1
+    base: adaptive
+  learning_rate: 3.0e-4
+  qf_learning_rate: 3.0e-4
+  buffer_size: 200000
+  learning_starts: 2000
+  batch_size: 256
+  tau: 0.005
+  gamma: 0.99
+  train_freq: 1
+  gradient_steps: 2
+  policy_delay: 1
+  ent_coef: auto
+  target_entropy: -3.0
+  use_sde: false
+  sde_sample_freq: -1
+  top_quantiles_to_drop_per_net: 2
+  policy_kwargs: "dict(net_arch=[64, 64], n_quantiles=25)"
+
+RiserVessel3DRandomResidual-v1:
+  <<: *residual
