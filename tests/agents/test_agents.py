@@ -241,7 +241,8 @@ def test_training_saves_and_reloads(tmp_path, algo):
     assert [c.steps for c in find_checkpoints(out / "checkpoints")] == [128]  # at the start of each rollout
     assert list((out / "tb").iterdir())  # TensorBoard events
     evaluations = json.loads((out / "evaluations.json").read_text())
-    assert [e["timesteps"] for e in evaluations][0] >= 128
+    steps = [e["timesteps"] for e in evaluations]
+    assert steps[0] == 0 and steps[1] >= 128  # the untrained residual (its base law), then the grid
     model = algorithm_class(algo).load(out / "final_model.zip", device="cpu")
     assert model.num_timesteps >= 256
     from agents.factory import load_policy
