@@ -93,6 +93,26 @@ RECORDINGS = {
         ("riser_gym", "agents", "benchmarks/training.py"),
         "docs/training.md",
     ),
+    "training_sbx": Recording(
+        (
+            (
+                "python",
+                "benchmarks/training.py",
+                "--recipe",
+                "--algos",
+                "sac",
+                "sbx_sac",
+                "sbx_tqc",
+                "sbx_crossq",
+                "--steps",
+                "32768",
+                "--repeats",
+                "2",
+            ),
+        ),
+        ("riser_gym", "agents", "benchmarks/training.py"),
+        "docs/training.md",
+    ),
 }
 
 
