@@ -104,6 +104,8 @@ __all__ = [
     "LQGHeaveController",
     "TENSION_GRID",
     "LQGVIVController",
+    "actuator_axes_on",
+    "fault_filters_on",
     "LinearActuator",
     "plant_reader",
     "top_tension_reader",
@@ -201,12 +203,23 @@ def _actuator_designs(
     n_elements, control_dt, limits, weights, sensor_noise, design, randomization, actuator: LinearActuator
 ) -> tuple[ActuatorAxisDesign, ...]:
     base = _designs(n_elements, control_dt, limits, weights, sensor_noise, design, randomization)
-    models = linearize(RiserParams(), n_elements, control_dt)
+    axes = actuator_axes_on(base, linearize(RiserParams(), n_elements, control_dt), weights, design, actuator)
+    return check_stabilising(axes, "actuator-aware LQG design", f"{design} and {actuator}")
+
+
+def actuator_axes_on(base, models, weights, design, actuator: LinearActuator, output=None) -> list[ActuatorAxisDesign]:
+    """The LQR of each axis of ``base`` (LQG's :class:`~baselines.lqg.AxisDesign` s, or any with
+    their layout) augmented with ``actuator`` (module docstring). ``output``: ``None``, the env's
+    cost on the displacement from rest; else a function ``(axis design) -> C`` ``(n_y, n_x + 1 +
+    n_d)``, the weighted output on LQG's ``xi`` (:func:`baselines.vibration.vibration_output`),
+    extended by zeros over the actuator's states."""
+    from baselines.vibration import lqr_on_output_cost
+
     S_w, s_w, h, h0 = actuator.matrices()
     n_w = len(s_w)
     out = []
     for i, a in enumerate(base):
-        if i == 1 and design.effort_scale[1] == design.effort_scale[0]:
+        if i == 1 and design.effort_scale[1] == design.effort_scale[0] and output is None:
             out.append(replace(out[0], axis="q"))  # q is p (lqg._designs)
             continue
         n_x, n_d = a.n_x, a.n_d
@@ -222,11 +235,17 @@ def _actuator_designs(
         G[:n_x] = b * h0
         G[n_x] = 1.0
         G[wi] = s_w
-        W = np.zeros(n_x)
-        W[: models[i].n_nodes] = weights[0] * models[i].weights
-        P, K, K0, *_ = lqr_on_env_cost(F, G, n_x, W, n_x, weights[1] * design.effort_scale[i], weights[2])
+        effort = weights[1] * design.effort_scale[i]
+        if output is None:
+            W = np.zeros(n_x)
+            W[: models[i].n_nodes] = weights[0] * models[i].weights
+            P, K, K0, *_ = lqr_on_env_cost(F, G, n_x, W, n_x, effort, weights[2])
+        else:
+            C = output(a)
+            C = np.concatenate([C, np.zeros((len(C), n_w))], axis=1)
+            P, K, K0, *_ = lqr_on_output_cost(F, G, C, weights[0] * models[i].weights, n_x, effort, weights[2])
         out.append(ActuatorAxisDesign(a.axis, K, K0, P, F, G, n_x, n_d))
-    return check_stabilising(out, "actuator-aware LQG design", f"{design} and {actuator}")
+    return out
 
 
 class LQGActuatorController(LQGController):
@@ -318,6 +337,13 @@ def _fault_filters(n_elements, control_dt, limits, weights, sensor_noise, design
     s = np.linspace(0.0, params.l, n_elements + 1)
     priors_x = _initial_shape_prior(params, randomization, s)
     priors_d = _disturbance_prior(randomization, ForceLimits(*limits))
+    return fault_filters_on(base, priors_x, priors_d, control_dt, drifts)
+
+
+def fault_filters_on(base, priors_x, priors_d, control_dt, drifts) -> tuple[FaultFilter, ...]:
+    """The :class:`FaultFilter` of each axis of ``base`` (LQG's :class:`~baselines.lqg.AxisDesign` s,
+    or any with their filter), with the priors ``priors_x``, ``priors_d`` of its state and
+    disturbances and the sensors' bias ``drifts`` (``None``: no biases; module docstring)."""
     n_b = 0 if drifts is None else 2
     out = []
     for i, a in enumerate(base):
@@ -709,7 +735,7 @@ def training_model(env, field: str):
         return getattr(config, field)
     from riser_gym.envs.task import TaskConfig
 
-    return getattr(TaskConfig(scenario=config.scenario, level=config.level), field)
+    return getattr(TaskConfig(scenario=config.scenario, level=config.level, suite_version=config.suite_version), field)
 
 
 class LQGActuatorTrainController(LQGActuatorController):

@@ -88,10 +88,23 @@ BASELINES: dict[str, Baseline] = {
             test_model=True,
         ),
         Baseline(
+            "lqg_vibration",
+            "baselines.vibration:LQGVibrationController",
+            "LQG with the VIV current's drag, its LQR on the vibration about the mean shape (the v2 VIV cost)",
+            scenario="viv",
+        ),
+        Baseline(
             "lqg_heave",
             "baselines.aware:LQGHeaveController",
             "LQG gain-scheduled on the measured top tension",
             scenario="heave",
+            test_model=True,
+        ),
+        Baseline(
+            "lqg_offshore",
+            "baselines.offshore:LQGOffshoreController",
+            "LQG composed for the offshore family: the actuator's law and the faults' filter on the VIV plant",
+            scenario="offshore",
             test_model=True,
         ),
         Baseline(
