@@ -43,7 +43,7 @@ def versions() -> dict:
 
     import riser_gym
 
-    return {
+    found = {
         "riser_gym": riser_gym.__version__,
         "stable_baselines3": stable_baselines3.__version__,
         "gymnasium": gymnasium.__version__,
@@ -51,6 +51,9 @@ def versions() -> dict:
         "numpy": np.__version__,
         "python": sys.version.split()[0],
     }
+    if "sbx" in sys.modules:  # an SBX run's learner
+        found.update(sbx=sys.modules["sbx"].__version__, jax=sys.modules["jax"].__version__)
+    return found
 
 
 class StopRequest:

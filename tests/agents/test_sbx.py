@@ -17,7 +17,7 @@ from pathlib import Path
 import jax
 import numpy as np
 import pytest
-import sbx  # noqa: F401 (the extra is installed: CI fails here without it)
+import sbx  # the extra is installed: CI fails here without it
 
 from agents.checkpoints import find_checkpoints
 from agents.cli import evaluate, train
@@ -80,6 +80,7 @@ def test_a_run_resumed_from_its_checkpoint_ends_as_the_uninterrupted_one_and_eva
     config = json.loads((out / "config.json").read_text())
     assert config["algo"] == algo and config["recipe"] == f"agents/hyperparams/{algo}.yml#{ENV}"
     assert config["zero_init"] and config["action_repeat"] == 10  # the recipe's
+    assert config["versions"]["sbx"] == sbx.__version__ and config["versions"]["jax"] == jax.__version__
     assert [c.steps for c in find_checkpoints(out / "checkpoints")] == [96, 64]
     uninterrupted = load_model(algo, out / "final_model.zip")
     assert uninterrupted.num_timesteps == 128
@@ -159,7 +160,7 @@ def test_a_sweep_of_the_sbx_algorithms_retries_a_killed_trial_from_its_checkpoin
     for algo in SBX_ALGORITHMS:
         assert json.loads((out / algo / "summary.json").read_text())["timesteps"] == 128
         scores = json.loads((out / algo / "eval" / "summary.json").read_text())["policies"]
-        assert set(scores) == {"zero", algo} and np.isfinite(rows[algo]["score"])
+        assert set(scores) == {"zero", "adaptive", algo} and np.isfinite(rows[algo]["score"])
 
 
 def test_without_the_extra_train_py_names_it_in_one_line_and_writes_nothing(tmp_path, monkeypatch, capsys):
