@@ -130,8 +130,8 @@ class SBXTQCConfig(SBXSACConfig):
 @dataclass(frozen=True)
 class SBXCrossQConfig:
     """SBX's CrossQ: SAC without target networks, batch renormalisation in actor and critic,
-    the current and next batch through the critic at once (Bhatt et al. 2024). Its defaults are
-    a [1024, 1024] critic; this task's size is chosen in ``agents/hyperparams/sbx_crossq.yml``."""
+    the current and next batch through the critic at once (Bhatt et al. 2024). SBX's default
+    critics are [1024, 1024]; this task's sizes are chosen in ``agents/hyperparams/sbx_crossq.yml``."""
 
     learning_rate: float
     qf_learning_rate: float

@@ -1,11 +1,14 @@
 # SBX CrossQ (JAX, the [jax] extra: pip install -e ".[jax]") recipes for riser-gym in
 # rl-baselines3-zoo's format (see ppo.yml for how to run them with train.py --recipe).
 # Every hyperparameter is given. Not searched for CrossQ's learning: sbx_sac.yml's settings (SB3
-# SAC's recipes carried over to SBX) with CrossQ's own update (no target networks, so no tau;
-# the actor updated every 3 critic updates, SBX's default) and networks sized for speed on this
-# task: CrossQ's defaults ([256, 256] actor, [1024, 1024] critics) ran at 14 agent steps/s on 8 envs
-# against SB3 SAC's 63 (issue 33's probe); an actor of [64, 64] and critics of CRITIC run at
-# >= 2x SB3 SAC (python benchmarks/training.py --recipe --algos sac sbx_crossq).
+# SAC's recipes carried over to SBX) with CrossQ's own update (no target networks, so no tau; the
+# actor updated every 3 critic updates and a step size of 1e-3, SBX's defaults) and networks sized
+# for speed on this task: SB3 SAC's [64, 64] for the actor and the critics. CrossQ's defaults
+# ([256, 256] actor, [1024, 1024] critics) ran at 14 agent steps/s on 8 envs against SB3 SAC's 63
+# (issue 33's probe); with [256, 256] critics it still ran at 0.6x SB3 SAC's env steps/s, with
+# [128, 128] at 1.1x, with [64, 64] at 1.2x (the best of two runs each, taking turns, on 2 cores
+# under a load average of ~20; python benchmarks/training.py --recipe --algos sac sbx_crossq
+# gives the figures of the day).
 RiserVessel3D-v1: &scratch
   n_envs: 8
   n_timesteps: 100000
@@ -30,7 +33,7 @@ RiserVessel3D-v1: &scratch
   target_entropy: -3.0
   use_sde: true
   sde_sample_freq: 4
-  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [256, 256]})"
+  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [64, 64]})"
 
 RiserVessel3DRandom-v1:
   <<: *scratch
@@ -57,7 +60,7 @@ RiserVessel3DResidual-v1: &residual
   target_entropy: -3.0
   use_sde: false
   sde_sample_freq: -1
-  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [256, 256]})"
+  policy_kwargs: "dict(net_arch={'pi': [64, 64], 'qf': [64, 64]})"
 
 RiserVessel3DRandomResidual-v1:
   <<: *residual
