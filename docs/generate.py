@@ -152,9 +152,32 @@ def suite_levels() -> str:
     return "\n".join(lines)
 
 
+def suite_levels_v2() -> str:
+    """Version 2's ids (issue 34) and, per scenario, level and split, the settings its table gives
+    (the offshore family's are the union of the four, so only its ids are listed)."""
+    import json
+
+    import riser_gym
+    from riser_gym import scenarios
+
+    lines = ["| scenario | level | id | training split | test split |", "|---|---|---|---|---|"]
+    for scenario, levels in riser_gym.suite(2).items():
+        for level, env_id in levels.items():
+            if scenario == "offshore":
+                lines.append(
+                    f"| {scenario} | {level} | `{env_id}` | the four scenarios' v2 {level} training splits "
+                    "| their test splits |"
+                )
+                continue
+            settings = [scenarios.scenario_kwargs(scenario, level, split, 2) for split in scenarios.SPLITS]
+            cells = [", ".join(f"`{k}={json.dumps(v)}`" for k, v in kwargs.items()) for kwargs in settings]
+            lines.append(f"| {scenario} | {level} | `{env_id}` | {cells[0]} | {cells[1]} |")
+    return "\n".join(lines)
+
+
 BLOCKS = {
     "docs/environments.md": {"env-ids": env_ids, "env-docstring": env_docstring, "task-kwargs": task_kwargs},
-    "docs/suite.md": {"suite-levels": suite_levels},
+    "docs/suite.md": {"suite-levels": suite_levels, "suite-levels-v2": suite_levels_v2},
     "docs/training.md": {"train-flags": train_flags, "hyperparameters": hyperparameters},
 }
 for _name, _recording in recordings.RECORDINGS.items():

@@ -155,9 +155,10 @@ class TaskConfig:
         max_episode_steps: truncate after this many steps (``None``: never; the single env
             leaves this to Gymnasium's ``TimeLimit``).
         scenario: a task-suite scenario (:mod:`riser_gym.scenarios`: ``"viv"``, ``"actuator"``,
-            ``"sensor_faults"``, ``"heave"``) or ``None`` (the base task). With a scenario, its
-            ``level`` and ``split`` choose the model's settings from the scenario's table, which
-            sets the scenario's own fields (passing those too is refused).
+            ``"sensor_faults"``, ``"heave"``; in suite version 2 also ``"offshore"``, all four at
+            once) or ``None`` (the base task). With a scenario, its ``level``, ``split`` and
+            ``suite_version`` choose the model's settings from the scenario's table, which sets
+            the scenario's own fields (passing those too is refused).
         level: ``"easy"``, ``"medium"`` or ``"hard"`` (with a scenario only).
         split: ``"train"`` (the default) or ``"test"``: the scenario's training conditions or its
             disjoint held-out ones (with a scenario only).

@@ -5,7 +5,7 @@ mechanism off lowers the best design's cost by at least 20 %.
 
 For each scenario, on its hard level's test split (the suite's test seeds from
 :data:`riser_gym.protocol.TEST_SEED`), every design of the scenario (LQG and the designs that know
-the scenario's model, :func:`baselines.registry.scenario_baselines`) is scored as the level is, and
+the scenario's model, :func:`baselines.registry.scenario_baselines`), and zero control, is scored as the level is, and
 with the mechanism off, all else equal (the plant's and the sensors' draws, the current's mean
 drag):
 
@@ -15,7 +15,8 @@ drag):
 * ``actuator``: the ideal instantaneous force (``actuator = None``);
 * ``sensor_faults``: healthy sensors (``sensor_faults = None``).
 
-The best design is the one of least mean cost with the mechanism on; the criterion is
+The best design is the policy of least mean cost with the mechanism on (zero control included: on
+the v2 VIV cost it can be the best); the criterion is
 ``1 - J_off / J_on >= 0.2`` for it. Writes ``results/studies/mechanism/criterion_v<version>.json``
 and prints the table quoted in docs/suite.md. Run under ``nice`` on a shared machine.
 """
@@ -34,13 +35,13 @@ from riser_gym.registration import SUITE_BASE_ID
 OUT = Path(__file__).resolve().parent
 #: The least relative drop of the best design's cost when the mechanism is switched off.
 CRITERION = 0.2
-#: The designs scored per scenario: LQG and the scenario-aware ones (lqg_wake left out: its
-#: per-period cost is ten times the others'; docs/baselines.md).
+#: The policies scored per scenario: zero control, LQG and the scenario-aware designs (lqg_wake
+#: left out: its per-period cost is ten times the others'; docs/baselines.md).
 DESIGNS = {
-    "viv": ("lqg", "lqg_viv"),
-    "heave": ("lqg", "lqg_heave"),
-    "actuator": ("lqg", "lqg_actuator", "lqg_actuator_train"),
-    "sensor_faults": ("lqg", "lqg_faults"),
+    "viv": ("zero", "lqg", "lqg_viv", "lqg_vibration"),
+    "heave": ("zero", "lqg", "lqg_heave"),
+    "actuator": ("zero", "lqg", "lqg_actuator", "lqg_actuator_train"),
+    "sensor_faults": ("zero", "lqg", "lqg_faults"),
 }
 
 
