@@ -655,7 +655,7 @@ def test_force_starts_over_without_the_old_runs_files(tmp_path, capsys):
     keep = keep.rename(tmp_path / keep.name)
     train.main(argv)
     evaluations = json.loads((out / "evaluations.json").read_text())
-    assert [e["timesteps"] for e in evaluations] == [128]
+    assert [e["timesteps"] for e in evaluations] == [0, 128]  # the residual's start, then the grid
     assert old == ["step_000000000128"]
     assert not (out / "checkpoints").exists()  # 128 steps: one rollout, no checkpoint
     assert json.loads((out / "config.json").read_text())["timesteps"] == 128
