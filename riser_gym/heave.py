@@ -268,7 +268,7 @@ LEVELS = {
 }
 
 
-def _v2_heave(height: list[float], period: list[float]) -> dict:
+def _v2_heave(height: list[float], period: list[float], stiffness: float = 5.0e7, capacity: float = 1.5) -> dict:
     return {
         "heave": {
             "significant_height": height,
@@ -276,7 +276,8 @@ def _v2_heave(height: list[float], period: list[float]) -> dict:
             "peak_enhancement": 10.0,
             "n_components": 4,
             "band": [0.9, 1.1],
-            "tensioner_stiffness": 5.0e7,
+            "tensioner_stiffness": stiffness,
+            "tension_capacity": capacity,
         }
     }
 
@@ -290,9 +291,16 @@ def _v2_heave(height: list[float], period: list[float]) -> dict:
 #: k_t a / T0`` is 0.3-0.6, so the mode's Mathieu growth rate ``delta omega_1 / 4`` (0.013-0.027
 #: 1/s) exceeds its damping ``d_a / 2 M`` (0.008 1/s): the uncontrolled riser is parametrically
 #: unstable (tests/envs/test_heave.py measures the growth against the chart). The splits differ
-#: in the sea's height; the levels in it.
+#: in the sea's height; the levels in it. The hard level's tensioner is stiffer still (7.5e7 N/m,
+#: its relief capacity 2 ``T0``): ``delta`` 0.6-0.9, the riser near slack in the troughs. At
+#: 5e7 N/m the swing added 7 % to LQG's cost on the hard level's test split (the suite's criterion
+#: asks 20 %); at 7.5e7 N/m 46 % (``results/studies/mechanism.md``); at 1e8 N/m half the episodes
+#: crash under LQG.
 LEVELS_V2 = {
     "easy": {"train": _v2_heave([4.0, 6.0], [16.0, 20.0]), "test": _v2_heave([6.0, 7.0], [16.0, 20.0])},
     "medium": {"train": _v2_heave([6.0, 8.0], [16.0, 20.0]), "test": _v2_heave([8.0, 9.0], [16.0, 20.0])},
-    "hard": {"train": _v2_heave([8.0, 10.0], [16.0, 20.0]), "test": _v2_heave([10.0, 11.0], [16.0, 20.0])},
+    "hard": {
+        "train": _v2_heave([8.0, 10.0], [16.0, 20.0], stiffness=7.5e7, capacity=2.0),
+        "test": _v2_heave([10.0, 11.0], [16.0, 20.0], stiffness=7.5e7, capacity=2.0),
+    },
 }

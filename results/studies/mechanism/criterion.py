@@ -106,10 +106,12 @@ def main(argv=None) -> None:
     parser.add_argument("--scenarios", nargs="+", default=list(DESIGNS), choices=list(DESIGNS))
     args = parser.parse_args(argv)
     path = OUT / f"criterion_v{args.version}.json"
-    results = json.loads(path.read_text())["results"] if path.is_file() else {}
     for scenario in args.scenarios:
-        results[scenario] = measure(scenario, args.version, args.episodes)
-        record = {"episodes": args.episodes, "seed": protocol.TEST_SEED, "results": results}
+        measured = measure(scenario, args.version, args.episodes)
+        # read again before writing: another run may have recorded another scenario meanwhile
+        results = json.loads(path.read_text())["results"] if path.is_file() else {}
+        results[scenario] = {**measured, "episodes": args.episodes}
+        record = {"seed": protocol.TEST_SEED, "results": results}
         path.write_text(json.dumps(record, indent=1))
     print(table(results, args.version))
 
