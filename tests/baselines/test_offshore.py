@@ -97,7 +97,7 @@ def test_the_composed_design_runs_on_the_offshore_family(level):
     env = gym.make(f"RiserOffshore{level.capitalize()}-v2", n_elements=SMALL, split="test", max_episode_steps=200)
     policy = baseline_class("lqg_offshore").from_env(env)
     assert policy.actuator is not None and policy.sensor_faults is not None and policy.viv is not None
-    assert policy.about_mean_shape
+    assert not policy.about_mean_shape  # the composite charges the displacement from rest
     obs, _ = env.reset(seed=20_000)
     total = 0.0
     for k in range(200):

@@ -55,16 +55,18 @@ def test_suite_v2_has_the_four_scenarios_and_offshore_beside_v1():
 
 
 def test_offshore_is_every_scenario_at_once_on_each_split():
-    """Each offshore level and split is the union of the four scenarios' v2 settings there."""
+    """Each offshore level and split is the union of the four scenarios' v2 settings there, less
+    VIV's vibration cost (the composite charges the displacement from rest: station keeping too)."""
     for level in scenarios.LEVELS:
         for split in scenarios.SPLITS:
             union = {}
             for scenario in scenarios.SCENARIOS:
                 union.update(scenarios.scenario_kwargs(scenario, level, split, 2))
+            del union["displacement_reference"]  # VIV v2's vibration cost is not composed
             assert scenarios.scenario_kwargs("offshore", level, split, 2) == union
             config = TaskConfig(scenario="offshore", level=level, split=split, suite_version=2)
             assert None not in (config.viv, config.heave, config.actuator, config.sensor_faults)
-            assert config.displacement_reference == "mean_shape"
+            assert config.displacement_reference == "rest"
     with pytest.raises(ValueError, match="scenario must be one of .* in suite v1, got 'offshore'"):
         TaskConfig(scenario="offshore", level="hard")
 
