@@ -13,8 +13,9 @@ arithmetic on :mod:`riser_gym.torch_backend`):
 
 with L-BFGS-B (scipy; the box is the action space itself, so the optimum may sit on it, as
 saturating commands do), warm-started from the task's best model-based design's actions
-(:data:`WARM_STARTS`). A task's episodes are one torch batch (their costs are independent, so the
-summed objective's gradient is each episode's own). The search runs in chunks of
+(:data:`WARM_STARTS`) and, at the end, from the full-information reference's (:func:`finish`:
+a causal policy's commands are an open-loop plan too). A task's episodes are one torch batch
+(their costs are independent, so the summed objective's gradient is each episode's own). The search runs in chunks of
 ``--chunk`` L-BFGS iterations; each chunk restarts L-BFGS (fresh curvature memory) from the best
 actions found so far, per episode (any evaluated point of an episode is a feasible open-loop
 plan, so the per-episode minimum over all evaluations is a valid bound). The state is written
@@ -298,11 +299,31 @@ def optimise(
 
 
 def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=print) -> dict:
-    """Replay every plan of ``out/<name>.npz`` in the env, score the full-information reference
-    on the same episodes, and write ``out/<name>.json``; returns the summary."""
-    state = _read_state(out / f"{name_of(env_id, loads_off)}.npz")
+    """Score the full-information reference on the episodes, take its commands as the plan of an
+    episode where they cost less than the search's (a causal policy's commands are an open-loop
+    plan too: the bound is never above ``J_full``; the summary says where this happened, a sign
+    that the search has not converged there), replay every plan in the env, and write
+    ``out/<name>.json``; returns the summary."""
+    import torch
+
+    path = out / f"{name_of(env_id, loads_off)}.npz"
+    state = _read_state(path)
     env_kwargs = state["settings"]["env_kwargs"]
     begin = time.perf_counter()
+    full = FULL_INFORMATION[scenario_of(env_id)]
+    horizon = state["actions"].shape[1]
+    if "full_cost" not in state:  # once: the reference's plans evaluated as a start
+        full_actions, full_cost = policy_actions(env_id, full, state["seeds"], env_kwargs, horizon)
+        vec = make_episodes(env_id, state["seeds"], env_kwargs)
+        with torch.no_grad():
+            values = torch_costs(vec, torch.as_tensor(full_actions)).numpy()
+        vec.close()
+        from_full = values < state["best_cost"]
+        state["actions"][from_full], state["best_cost"][from_full] = full_actions[from_full], values[from_full]
+        state.update(history=np.vstack([state["history"], values]), full_cost=full_cost, full_torch_cost=values)
+        _write_state(path, state)
+    full_cost = state["full_cost"]
+    from_full = state["best_cost"] >= state["full_torch_cost"]  # the search has not beaten J_full's plan
     replays = [replay(env_id, s, a, env_kwargs) for s, a in zip(state["seeds"], state["actions"], strict=True)]
     summary = {
         "env": env_id,
@@ -313,25 +334,22 @@ def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=pri
         "clairvoyant_cost": [c for c, _ in replays],
         "torch_cost": state["best_cost"].tolist(),
         "crashed": [c for _, c in replays],
+        "plan_is_full_information": from_full.tolist(),
         "iterations": int(state["iterations"]),
         "evaluations": len(state["history"]),
         "optimisation_wall_s": float(state["wall_s"]),
         "start_from": state["settings"].get("start_from"),
+        "full_information": full,
+        "full_information_cost": full_cost.tolist(),
     }
-    full = FULL_INFORMATION[scenario_of(env_id)]
-    try:
-        horizon = state["actions"].shape[1]
-        _, full_cost = policy_actions(env_id, full, state["seeds"], env_kwargs, horizon)
-        summary.update(full_information=full, full_information_cost=full_cost.tolist())
-    except ValueError as error:  # a reference not (yet) in the registry
-        log(f"{env_id}: no full-information reference ({error})")
     if loads_off:
         from baselines.lqg import LQGController, lq_optimal_cost
 
         shape = np.tile(np.linspace(0.0, 10.0, 101), (3, 1))
         summary["lq_optimal_cost"] = lq_optimal_cost(LQGController().axes, shape, state["actions"].shape[1])
-    summary["replay_wall_s"] = time.perf_counter() - begin
+    summary["finish_wall_s"] = time.perf_counter() - begin
     (out / f"{name_of(env_id, loads_off)}.json").write_text(json.dumps(summary, indent=1) + "\n")
+    log(f"{env_id}: finished in {summary['finish_wall_s']:.0f} s")
     return summary
 
 
@@ -359,6 +377,9 @@ def write_page(out: Path = BOUNDS_DIR, page: Path = PAGE) -> str:
         split = f"{100 * h['estimation']:.1f} % / {100 * h['preview']:.1f} %" if "full" in h else "-"
         name = path.stem.replace("_loads_off", " (loads off)")
         also = f" (and `{s['start_from']}`'s plans: the same plants)" if s.get("start_from") else ""
+        taken = sum(s.get("plan_is_full_information", []))
+        if taken:
+            also += f"; on {taken} of {len(s['seeds'])} episodes `J_full`'s commands beat the search's plan"
         rows.append(
             f"| `{name}` | {seeds} | {h['design']:.2f} (`{s['design']}`) | {full} | {h['clairvoyant']:.2f} | "
             f"{100 * h['headroom']:.1f} % | {split} | {s['iterations']} / {s['evaluations']}{also} | "
@@ -377,7 +398,8 @@ def write_page(out: Path = BOUNDS_DIR, page: Path = PAGE) -> str:
         "reference `J_full` (the design's law on the simulator's true state: what better estimation alone "
         "buys; `baselines/full_information.py`), the clairvoyant bound `J_clair` (the least cost found by "
         "optimising each episode's open-loop action sequence with the whole future known, through the "
-        "thrusters, replayed in the env), the headroom `(J_design - J_clair) / J_design` and its split "
+        "thrusters, from the design's and `J_full`'s commands, replayed in the env), the headroom "
+        "`(J_design - J_clair) / J_design` and its split "
         "into estimation `(J_design - J_full) / J_design` and preview `(J_full - J_clair) / J_design`. "
         "L-BFGS iterations / cost evaluations, and the optimisation's wall time on the project's shared "
         "2-core machine (one torch thread, niced, beside other work). The bound is a local search's result: "

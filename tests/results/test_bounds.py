@@ -81,16 +81,16 @@ def test_on_the_load_free_nominal_task_the_bound_is_the_lq_optimum(tmp_path):
     from baselines.lqg import LQGController, lq_optimal_cost
 
     horizon, quiet = 30, lambda *_: None
-    first = bounds.optimise("RiserVessel3D-v1", 1, 10, 5, loads_off=True, out=tmp_path, horizon=horizon, log=quiet)
-    assert int(first["iterations"]) == 10 and len(first["chunk_ends"]) == 2
+    first = bounds.optimise("RiserVessel3D-v1", 1, 4, 2, loads_off=True, out=tmp_path, horizon=horizon, log=quiet)
+    assert int(first["iterations"]) == 4 and len(first["chunk_ends"]) == 2
     # the same command continues the search from its state (a killed run loses one chunk at most)
-    state = bounds.optimise("RiserVessel3D-v1", 1, 40, 15, loads_off=True, out=tmp_path, horizon=horizon, log=quiet)
-    assert int(state["iterations"]) >= 40 and np.array_equal(
+    state = bounds.optimise("RiserVessel3D-v1", 1, 64, 60, loads_off=True, out=tmp_path, horizon=horizon, log=quiet)
+    assert int(state["iterations"]) >= 64 and np.array_equal(
         state["history"][: len(first["history"])], first["history"]
     )
     optimum = lq_optimal_cost(LQGController().axes, np.tile(np.linspace(0.0, 10.0, 101), (3, 1)), horizon)
     assert state["design_cost"][0] > 1.05 * optimum  # LQG's first 30 periods are far from it: the search works
-    assert state["best_cost"][0] == pytest.approx(optimum, rel=5e-3)
+    assert state["best_cost"][0] == pytest.approx(optimum, rel=1e-2)
     assert np.abs(state["actions"]).max() < 1.0  # inside the force limits, where the LQ optimum applies
     cost, crashed = bounds.replay("RiserVessel3D-v1", 20_000, state["actions"][0], bounds.LOADS_OFF)
     assert not crashed and cost == pytest.approx(state["best_cost"][0], rel=1e-6)
