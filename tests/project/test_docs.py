@@ -83,7 +83,10 @@ def test_the_readme_is_short_and_has_the_two_commands():
     main_job = commands[0]
     assert main_job.startswith("python3 -m venv .venv") and "train.py" in main_job and "evaluate.py" in main_job
     assert commands[1].endswith("python -m pytest -q")
-    assert "python -m pytest -q" in (ROOT / ".ci" / "run").read_text()  # CI runs the README's test command
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert "python -m pytest -q" in ci  # CI runs the README's test command
+    extras = re.findall(r'pip install[^\n]*?-e "\.\[([\w,]+)\]"', commands[1] + "\n" + ci)
+    assert len(extras) == 2 and extras[0] == extras[1], extras  # ... after installing the same extras
 
 
 def test_a_recording_goes_stale_when_the_code_it_measured_changes(tmp_path, monkeypatch):
