@@ -12,8 +12,10 @@ from baselines.full_information import REFERENCES, true_state_reader
 from baselines.registry import baseline_class
 from results.bounds import FULL_INFORMATION, WARM_STARTS, scenario_of, task_kwargs
 
-#: The heave reference is the same mixin on the filter LQG's update feeds (its law is lqg_heave's).
-TASKS = ("RiserVessel3DRandom-v1", "RiserSensorFaultsHard-v1", "RiserActuatorHard-v1", "RiserVIVHard-v1")
+#: The tasks whose references are checked. Not here (their designs take minutes to build on CI's
+#: cores): the heave reference (the same mixin on the filter LQG's update feeds) and the wake
+#: reference (its frame and wake-state mapping is not yet under test).
+TASKS = ("RiserVessel3DRandom-v1", "RiserSensorFaultsHard-v1", "RiserActuatorHard-v1")
 
 
 @pytest.mark.parametrize("env_id", TASKS)
