@@ -185,6 +185,7 @@ def make_vec_env(
     info_keys: Sequence[str] | None = None,
     privileged_critic: bool = False,
     privileged_state: bool = False,
+    privileged_size: int | None = None,
 ) -> VecEnv:
     """The SB3 VecEnv an agent trains or is evaluated on: the native batched adapter,
     optionally the residual wrapper on top of the adaptive law, optionally running
@@ -212,7 +213,9 @@ def make_vec_env(
     the ``rate_penalty`` adds the ``rate_cost`` it reads. ``privileged_critic``: the observation
     is followed by the simulator's true state (:class:`agents.privileged.PrivilegedStateVecEnv`)
     where ``privileged_state`` (training), by NaN in its place otherwise
-    (:class:`agents.privileged.SensorsOnlyVecEnv`: the actor reads the sensors only)."""
+    (:class:`agents.privileged.SensorsOnlyVecEnv`: the actor reads the sensors only), as many as
+    ``privileged_size`` (the state the policy was trained with: a test split's longer delay line
+    makes the task's own longer; ``None``: the task's own)."""
     from riser_gym.envs.sb3 import make_sb3_vec_env
     from riser_gym.envs.sb3_transforms import ActionScaleVecEnv, PreviousActionVecEnv
     from riser_gym.wrappers import check_action_scale
@@ -254,7 +257,8 @@ def make_vec_env(
         if privileged_state:
             venv = PrivilegedStateVecEnv(venv)
         else:
-            venv = SensorsOnlyVecEnv(venv, privileged_state_size(adapter_of(venv).task))
+            size = privileged_state_size(adapter_of(venv).task) if privileged_size is None else privileged_size
+            venv = SensorsOnlyVecEnv(venv, size)
     elif privileged_state:
         raise ValueError("privileged_state needs privileged_critic (the state is the privileged critic's input)")
     if (normalize or normalize_reward) and normalize_stats is not None:
@@ -452,11 +456,17 @@ def evaluation_stack(
     agent-side stack without its training-only parts, and :func:`evaluation_policy`. The one
     builder of the periodic evaluation (:class:`agents.callbacks.RunCallback`) and of
     ``evaluate.py`` (:func:`load_policy`); ``normalize_stats``: a saved normaliser to load."""
+    privileged_size = None
+    if config.privileged_critic:
+        from agents.privileged import trained_state_size
+
+        privileged_size = trained_state_size(model)
     venv = make_vec_env(
         env_id or config.env,
         n_envs,
         config.env_kwargs if env_kwargs is None else env_kwargs,
         normalize_stats=normalize_stats,
+        privileged_size=privileged_size,
         **config.agent_stack,
     )
     return evaluation_policy(model, config), venv

@@ -46,6 +46,7 @@ __all__ = [
     "privileged_policy",
     "privileged_state",
     "privileged_state_size",
+    "trained_state_size",
 ]
 
 #: Nodes of the riser whose displacement and velocity the critic sees: ten, evenly spaced from
@@ -103,6 +104,12 @@ def privileged_state(task) -> np.ndarray:
 def privileged_state_size(task) -> int:
     """The length of :func:`privileged_state`'s rows for ``task``."""
     return privileged_state(task).shape[1]
+
+
+def trained_state_size(model) -> int:
+    """The length of the state a privileged-critic ``model`` was trained with (its observation
+    less the sensor part its actor reads)."""
+    return int(model.observation_space.shape[0]) - int(model.policy.sensor_dim)
 
 
 def adapter_of(venv: VecEnv):

@@ -157,10 +157,14 @@ def test_a_privileged_run_resumes_exactly_and_evaluates_on_the_sensors_alone(tmp
     assert isinstance(a.policy, PrivilegedActorCriticPolicy)
     for (name, p), q in zip(a.policy.state_dict().items(), b.policy.state_dict().values(), strict=True):
         assert torch.equal(p, q), name
-    policy, venv = load_policy(str(whole), "RiserActuatorHard-v1", 2)
-    assert isinstance(venv.venv, SensorsOnlyVecEnv)
-    obs = venv.reset()
-    for _ in range(5):  # a policy that read the state would act NaN, which the task refuses
-        actions, _ = policy.predict(obs, deterministic=True)
-        assert np.isfinite(actions).all()
-        obs = venv.step(actions)[0]
+    # the test split's longer delay makes a longer state: the padding is the trained one's size
+    for split in ("train", "test"):
+        policy, venv = load_policy(str(whole), "RiserActuatorHard-v1", 2, {"split": split})
+        assert isinstance(venv.venv, SensorsOnlyVecEnv) and venv.observation_space == a.observation_space
+        obs = venv.reset()
+        for _ in range(5):  # a policy that read the state would act NaN, which the task refuses
+            actions, _ = policy.predict(obs, deterministic=True)
+            assert np.isfinite(actions).all()
+            obs = venv.step(actions)[0]
+    test_task = make_vec_env("RiserActuatorHard-v1", 1, {"split": "test"}).task
+    assert privileged_state(test_task).shape[1] > a.observation_space.shape[0] - a.policy.sensor_dim
