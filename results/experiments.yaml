@@ -95,9 +95,9 @@ trainers:
     program: train.py
     runs: runs/suite
     args: >-
-      --algo ppo --no-residual --env {env} --recipe --timesteps {timesteps} --action-ramp {options}
+      --algo {algo} --no-residual --env {env} --recipe --timesteps {timesteps} --action-ramp {options}
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 25000 --seed {seed} --out {run} --no-progress
-    defaults: {timesteps: 100000, options: ""}
+    defaults: {algo: ppo, timesteps: 100000, options: ""}
   suite_scratch_sac:  # SAC from scratch, 1 s decisions, force bounded to 15 % of the limits, 1M env steps
     program: train.py
     runs: runs/suite
@@ -401,6 +401,20 @@ suite:
     envs: {RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 1600000}
+    curves: validation
+  suite_ppo_scratch_privileged:
+    label: PPO from scratch as suite_ppo_scratch with a privileged critic (it sees the simulator's true state in training; the actor the sensors), 1M env steps
+    method: PPO from scratch, privileged critic
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
+    status: current
+    train: {trainer: suite_scratch_ppo, options: --privileged-critic}
+    curves: validation
+  suite_ppo_lstm_scratch:
+    label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
+    method: recurrent PPO from scratch
+    envs: {RiserActuatorHard-v1: [0]}
+    status: current
+    train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
     curves: validation
   suite_sac_scratch:
     label: SAC from scratch (the random task's recipe, 1 s decisions, force bounded to 15 % of the limits), 1M env steps
