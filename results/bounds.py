@@ -240,12 +240,14 @@ def optimise(
     shape = state["actions"].shape
     history = list(state["history"])
     best, best_cost = state["actions"].copy(), state["best_cost"].copy()
-    starts = [state["design_actions"]]
-    if start_from is not None and not len(history):
+    starts = [] if len(history) else [state["design_actions"]]
+    if start_from is not None:
         other = _read_state(out / f"{start_from}.npz")
         if other is None or other["settings"]["seeds"] != settings["seeds"] or other["actions"].shape != shape:
             raise ValueError(f"--start-from {start_from}: no committed plans of the same seeds and horizon in {out}")
-        starts.append(other["actions"])
+        if int(state.get("start_from_evaluations", -1)) != len(other["history"]):  # its plans are new here
+            starts.append(other["actions"])
+            state["start_from_evaluations"] = np.array(len(other["history"]))
 
     def objective(flat: np.ndarray):
         actions = torch.tensor(flat.reshape(shape), dtype=torch.float64, requires_grad=True)
@@ -257,7 +259,7 @@ def optimise(
         best[better], best_cost[better] = flat.reshape(shape)[better], values[better]
         return float(values.sum()), actions.grad.numpy().ravel().copy()
 
-    if not len(history):  # the starts' costs on the torch model: the first evaluations
+    if starts:  # the starts' costs on the torch model (the first evaluations; later, new plans of start_from)
         for start in starts:
             with torch.no_grad():
                 values = torch_costs(vec, torch.as_tensor(start)).numpy()
@@ -266,7 +268,7 @@ def optimise(
             best[better], best_cost[better] = start[better], values[better]
         state.update(actions=best.copy(), best_cost=best_cost.copy(), history=np.array(history))
         _write_state(path, state)
-        log(f"{env_id}: the starts cost {np.round(np.array(history), 3).tolist()} on the torch model")
+        log(f"{env_id}: the starts cost {np.round(np.array(history[-len(starts) :]), 3).tolist()} on the torch model")
     while int(state["iterations"]) < iterations:
         begin = time.perf_counter()
         steps = min(chunk, iterations - int(state["iterations"]))
