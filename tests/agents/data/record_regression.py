@@ -49,7 +49,10 @@ def evaluation_rollout(policy, venv, steps: int = EVAL_STEPS) -> dict:
         record["action"].append(np.array(actions))
         obs, rewards, dones, infos = venv.step(actions)
         record["reward"].append(np.array(rewards))
-        record["force"].append(np.array([info["force"] for info in infos]))
+        if "force" in infos[0]:
+            record["force"].append(np.array([info["force"] for info in infos]))
+        else:  # the training stack's infos carry no arrays (agents.engine.TRAINING_INFO_KEYS): the batch's
+            record["force"].append(np.array(venv.unwrapped.batch_info["force"]))
         start = dones
     return {key: np.stack(value) for key, value in record.items()}
 
