@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from agents.recipes import load_recipe
-from agents.run import RunConfig
+from agents.run import RESIDUAL_LOG_STD_INIT, RunConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMITTED = sorted((ROOT / "results").rglob("config.json"))
@@ -83,8 +83,10 @@ def test_a_plain_train_command_trains_with_the_recipe(tmp_path):
     config = json.loads((out / "config.json").read_text())
     recipe = load_recipe("ppo", "RiserVessel3DRandom-v1", True)
     assert config["recipe"] == entry
-    assert config["hyperparameters"] == recipe["hyperparameters"]
+    # a residual PPO run's safe start: the recipe with little noise and its critic warmed up first
+    assert config["hyperparameters"] == {**recipe["hyperparameters"], "log_std_init": RESIDUAL_LOG_STD_INIT}
     assert (config["n_envs"], config["alpha"], config["base"], config["zero_init"]) == (64, 0.5, "adaptive", True)
+    assert (config["critic_warmup"], config["evaluate_start"]) == (4 * 64 * recipe["hyperparameters"]["n_steps"], True)
     assert config["timesteps"] == 64
 
 
