@@ -33,6 +33,10 @@ DEFAULT_EVAL_SEED = VALIDATION_SEED
 #: at zero, with little noise, after its critic): the initial log-std of the policy's noise (gSDE's
 #: -6 costs the base laws of the hard tasks 4-5 % on the validation episodes, the recipes' -3
 #: 12-15 times their cost; docs/training.md, "Residual RL") and the rollouts of critic warm-up.
+#: On the suite's tasks only: their residual runs take the random task's recipe, whose noise was
+#: searched for the adaptive law (a weak base, far from its task's optimum) and not for their
+#: near-optimal designs; the base tasks' residual recipes keep the noise they were searched with,
+#: and which their committed models were trained with.
 RESIDUAL_LOG_STD_INIT = -6.0
 RESIDUAL_CRITIC_WARMUP_ROLLOUTS = 4
 #: The algorithms that learn from rollouts of their current policy (critic warm-up is theirs).
@@ -160,8 +164,8 @@ class RunConfig:
         defaults of :class:`RunConfig`, SB3's hyperparameters). With a recipe the action head
         starts at zero unless ``zero_init`` is given; without, a residual agent's does. A residual
         run evaluates its start (the base law) as a candidate of model selection unless
-        ``evaluate_start`` is given; a residual on-policy run with a recipe also starts with
-        :data:`RESIDUAL_LOG_STD_INIT` (unless ``hp`` gives ``log_std_init``) and
+        ``evaluate_start`` is given; a residual on-policy run with a recipe on a suite task also
+        starts with :data:`RESIDUAL_LOG_STD_INIT` (unless ``hp`` gives ``log_std_init``) and
         critic warm-up for its first :data:`RESIDUAL_CRITIC_WARMUP_ROLLOUTS` rollouts (``critic_warmup``
         in env steps, unless given).
         A ``ValueError`` naming the setting if one is unknown or a recipe cannot be read."""
@@ -184,6 +188,10 @@ class RunConfig:
         from riser_gym.registration import check_task_id
 
         check_task_id(env)  # the residual ids wrap these; a run's residual flag does it
+        from riser_gym.registration import registered_kwargs
+
+        # the residual's safe start (RESIDUAL_LOG_STD_INIT): on-policy, on a suite task
+        safe_start = residual and algo in ON_POLICY and registered_kwargs(env).get("scenario") is not None
         values = dict(settings)
         hyperparameters: dict = {}
         source = None
@@ -205,14 +213,14 @@ class RunConfig:
             if recipe.get("task_kwargs"):  # the entry's task kwargs, those given winning key by key
                 values["env_kwargs"] = {**recipe["task_kwargs"], **dict(settings.get("env_kwargs") or {})}
             values.setdefault("zero_init", True)
-            if residual and algo in ON_POLICY:  # the residual's safe start
+            if safe_start:
                 hyperparameters["log_std_init"] = RESIDUAL_LOG_STD_INIT
         values.setdefault("zero_init", residual)
         values.setdefault("evaluate_start", residual)
         if isinstance(hp, Mapping):
             hp = [f"{key}={_hp_text(value)}" for key, value in hp.items()]
         hyperparameters.update(parse_overrides(algo, list(hp)))
-        if use_recipe is not False and residual and algo in ON_POLICY and "n_steps" in hyperparameters:
+        if use_recipe is not False and safe_start and "n_steps" in hyperparameters:
             rollout = values.get("n_envs", defaults.n_envs) * hyperparameters["n_steps"]
             values.setdefault("critic_warmup", RESIDUAL_CRITIC_WARMUP_ROLLOUTS * rollout)
         values["hyperparameters"] = hyperparameters

@@ -83,6 +83,9 @@ def test_a_residual_recipe_run_starts_safe_and_older_runs_keep_their_settings():
     assert (given.hyperparameters["log_std_init"], given.critic_warmup, given.evaluate_start) == (-3.0, 0, False)
     scratch = RunConfig.from_settings({"algo": "ppo", "env": ENV, "residual": False})
     assert (scratch.critic_warmup, scratch.evaluate_start) == (0, False)
+    base_task = RunConfig.from_settings({"algo": "ppo", "env": ENV, "residual": True})  # its recipe as searched
+    assert base_task.hyperparameters["log_std_init"] == -3.0
+    assert (base_task.critic_warmup, base_task.evaluate_start) == (0, True)
     old = RunConfig().to_dict()
     del old["critic_warmup"], old["evaluate_start"]
     assert (RunConfig.from_dict(old).critic_warmup, RunConfig.from_dict(old).evaluate_start) == (0, False)

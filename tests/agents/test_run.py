@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from agents.recipes import load_recipe
-from agents.run import RESIDUAL_LOG_STD_INIT, RunConfig
+from agents.run import RunConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 COMMITTED = sorted((ROOT / "results").rglob("config.json"))
@@ -83,10 +83,11 @@ def test_a_plain_train_command_trains_with_the_recipe(tmp_path):
     config = json.loads((out / "config.json").read_text())
     recipe = load_recipe("ppo", "RiserVessel3DRandom-v1", True)
     assert config["recipe"] == entry
-    # a residual PPO run's safe start: the recipe with little noise and its critic warmed up first
-    assert config["hyperparameters"] == {**recipe["hyperparameters"], "log_std_init": RESIDUAL_LOG_STD_INIT}
+    # a base task's residual recipe as it was searched (the safe start's low noise and critic
+    # warm-up are the suite tasks'), its start evaluated as a candidate of model selection
+    assert config["hyperparameters"] == recipe["hyperparameters"]
     assert (config["n_envs"], config["alpha"], config["base"], config["zero_init"]) == (64, 0.5, "adaptive", True)
-    assert (config["critic_warmup"], config["evaluate_start"]) == (4 * 64 * recipe["hyperparameters"]["n_steps"], True)
+    assert (config["critic_warmup"], config["evaluate_start"]) == (0, True)
     assert config["timesteps"] == 64
 
 
