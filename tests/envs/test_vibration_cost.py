@@ -23,13 +23,13 @@ def _reset(env_id=V2_VIV, seed=5, **kwargs):
 
 
 def test_static_bow_is_the_pinned_string_parabola_without_bending():
-    """A uniform load ``f`` on a string pinned at both ends bows to ``f s (l - s) / (2 T)``; the
+    """A uniform load ``f`` on a string pinned at both ends bows to ``f s (L - s) / (2 T)``; the
     discrete scheme (lumped nodal forces ``f h``) has that parabola exactly at its nodes."""
-    n, l, tension, f = 50, 1000.0, 3.0e8, 400.0
-    h = l / n
-    s = np.linspace(0.0, l, n + 1)
+    n, length, tension, f = 50, 1000.0, 3.0e8, 400.0
+    h = length / n
+    s = np.linspace(0.0, length, n + 1)
     bow = costs.static_bow(np.full(n + 1, f * h), tension, 0.0, h)
-    np.testing.assert_allclose(bow, f * s * (l - s) / (2.0 * tension), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(bow, f * s * (length - s) / (2.0 * tension), rtol=1e-12, atol=1e-15)
     stiff = costs.static_bow(np.full(n + 1, f * h), tension, 1.5e7, h)  # bending stiffens it, slightly
     assert np.all(stiff[1:-1] < bow[1:-1]) and np.all(stiff[1:-1] > 0.99 * bow[1:-1])
 
