@@ -113,12 +113,11 @@ def trained_state_size(model) -> int:
 
 
 def adapter_of(venv: VecEnv):
-    """The batched adapter at the bottom of a VecEnv stack (its task and its episode-end hooks)."""
+    """The batched adapter at the bottom of a VecEnv stack (SB3's ``unwrapped``: its task and its
+    episode-end hooks)."""
     from riser_gym.envs.sb3 import RiserVesselSB3VecEnv
 
-    inner = venv
-    while isinstance(inner, VecEnvWrapper):
-        inner = inner.venv
+    inner = venv.unwrapped
     if not isinstance(inner, RiserVesselSB3VecEnv):
         raise TypeError(f"a privileged critic needs the batched riser adapter below it, got {type(inner).__name__}")
     return inner

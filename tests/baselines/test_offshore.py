@@ -15,19 +15,14 @@ from baselines.registry import baseline_class
 from baselines.vibration import LQGVibrationController, lqr_on_output_cost, vibration_output
 from riser_gym.envs.actuator import ActuatorModel
 from riser_gym.envs.sensor_faults import SensorFaults
+from tests.baselines.test_aware import _rollout_actions
 from tests.limits import FLOAT32_ULP
 
 SMALL = 20  # elements: each design in seconds
 
 
-def _actions(policy, env, steps, seed=3):
-    obs, _ = env.reset(seed=seed)
-    out = []
-    for k in range(steps):
-        action, _ = policy.predict(obs, episode_start=np.array([k == 0]))
-        out.append(action)
-        obs, *_ = env.step(action)
-    return np.array(out)
+def _actions(policy, env, steps):
+    return _rollout_actions(policy, env, steps, seed=3)
 
 
 def test_the_output_lqr_with_the_identity_output_is_the_env_cost_lqr():
