@@ -112,6 +112,12 @@ class TorchTask:
         self.sim = task.sim
         self.inverse_scales = torch.as_tensor(arithmetic.inverse_scales)
         self.node_weights = torch.as_tensor(arithmetic.node_weights)
+        # What the displacement cost is measured from, as the env's kernel reads it: the chord's
+        # share of the top and each episode's mean shape (both zero on a task charging from rest;
+        # set at the episodes' reset, which a torch task is made after).
+        self.chord = torch.as_tensor(task._chord)
+        self.reference = torch.as_tensor(task.mean_shape())
+        self.about_mean = config.displacement_reference != "rest"
         self.weights = [float(w) for w in arithmetic.cost_weights]
         self.force_limits = torch.as_tensor(task.force_limits)
         self.noise_std = torch.as_tensor(arithmetic.noise_std)
@@ -184,7 +190,9 @@ class TorchTask:
     ) -> torch.Tensor:
         """The task's cost of one control period; ``rate_penalty`` multiplies its rate weight
         ``w_du`` (1: the task's own cost)."""
-        cost = self.weights[0] * costs.mean_square(x, self.node_weights) + costs.effort_cost(action, self.weights[1])
+        charged = costs.vibration(x, self.chord, self.reference) if self.about_mean else x
+        cost = self.weights[0] * costs.mean_square(charged, self.node_weights)
+        cost = cost + costs.effort_cost(action, self.weights[1])
         if previous_action is not None:
             cost = cost + rate_penalty * self.rate_cost(action, previous_action)
         return cost

@@ -30,6 +30,8 @@ import numpy as np
 
 from baselines.aware import LQGActuatorController, LQGHeaveController, plant_reader
 from baselines.lqg import LQGController
+from baselines.offshore import LQGOffshoreController
+from baselines.vibration import LQGVibrationController
 from baselines.wake_lqg import LQGWakeController
 from riser_gym.linear import state_of
 
@@ -37,6 +39,8 @@ __all__ = [
     "LQGActuatorFullInformation",
     "LQGFullInformation",
     "LQGHeaveFullInformation",
+    "LQGOffshoreFullInformation",
+    "LQGVibrationFullInformation",
     "LQGWakeFullInformation",
     "REFERENCES",
     "true_state_reader",
@@ -147,10 +151,31 @@ class LQGWakeFullInformation(_FullInformation, LQGWakeController):
         return f"LQGWakeFullInformation({self.viv}, {self.design})"
 
 
+class LQGVibrationFullInformation(_FullInformation, LQGVibrationController):
+    """``lqg_vibration_full``: the LQR on the vibration about the mean shape (the v2 VIV cost), with
+    the current's drag as its static load, on the true riser state. A privileged reference (module
+    docstring); the wake's variables are not in this design's model, so it does not read them."""
+
+    def __repr__(self) -> str:
+        return f"LQGVibrationFullInformation({self.viv}, {self.design})"
+
+
+class LQGOffshoreFullInformation(_FullInformation, LQGOffshoreController):
+    """``lqg_offshore_full``: the composed offshore design (the actuator's law on the VIV plant) on
+    the true plant state; its fault-aware filter reads the true signals, which have no faults, and
+    still estimates the loads' disturbance states and the sensors' biases (zero on true signals). A
+    privileged reference (module docstring)."""
+
+    def __repr__(self) -> str:
+        return f"LQGOffshoreFullInformation({self.viv}, {self.actuator}, {self.design})"
+
+
 #: The references by name, and the design each is the full-information form of.
 REFERENCES: dict[str, type] = {
     "lqg_full": LQGFullInformation,
     "lqg_actuator_full": LQGActuatorFullInformation,
     "lqg_heave_full": LQGHeaveFullInformation,
     "lqg_wake_full": LQGWakeFullInformation,
+    "lqg_vibration_full": LQGVibrationFullInformation,
+    "lqg_offshore_full": LQGOffshoreFullInformation,
 }

@@ -13,7 +13,7 @@ arithmetic on :mod:`riser_gym.torch_backend`):
 
 with L-BFGS-B (scipy; the box is the action space itself, so the optimum may sit on it, as
 saturating commands do), warm-started from the task's best model-based design's actions
-(:data:`WARM_STARTS`) and, at the end, from the full-information reference's (:func:`finish`:
+(:data:`TASK_REFERENCES`) and, at the end, from the full-information reference's (:func:`finish`:
 a causal policy's commands are an open-loop plan too). A task's episodes are one torch batch
 (their costs are independent, so the summed objective's gradient is each episode's own). The search runs in chunks of
 ``--chunk`` L-BFGS iterations; each chunk restarts L-BFGS (fresh curvature memory) from the best
@@ -50,22 +50,21 @@ import numpy as np
 BOUNDS_DIR = Path(__file__).resolve().parent / "bounds"
 PAGE = Path(__file__).resolve().parent / "bounds.md"
 
-#: The best model-based design per scenario (results/suite.md): the warm start of the search,
-#: and the design whose headroom the page reports. ``None``: the base tasks.
-WARM_STARTS = {
-    None: "lqg",
-    "actuator": "lqg_actuator",
-    "sensor_faults": "lqg_faults",
-    "viv": "lqg_wake",
-    "heave": "lqg_heave",
-}
-#: The full-information reference of each design (:mod:`baselines.full_information`).
-FULL_INFORMATION = {
-    None: "lqg_full",
-    "actuator": "lqg_actuator_full",
-    "sensor_faults": "lqg_full",
-    "viv": "lqg_wake_full",
-    "heave": "lqg_heave_full",
+#: The best model-based design per ``(scenario, suite version)`` (results/suite.md; on the v2 VIV
+#: cost zero control, results/studies/mechanism.md): the warm start of the search, and the design
+#: whose headroom the page reports; and the full-information reference beside it
+#: (:mod:`baselines.full_information`). Scenario ``None``: the base tasks.
+TASK_REFERENCES = {
+    (None, 1): ("lqg", "lqg_full"),
+    ("actuator", 1): ("lqg_actuator", "lqg_actuator_full"),
+    ("sensor_faults", 1): ("lqg_faults", "lqg_full"),
+    ("viv", 1): ("lqg_wake", "lqg_wake_full"),
+    ("heave", 1): ("lqg_heave", "lqg_heave_full"),
+    ("actuator", 2): ("lqg_actuator", "lqg_actuator_full"),
+    ("sensor_faults", 2): ("lqg_faults", "lqg_full"),
+    ("viv", 2): ("zero", "lqg_vibration_full"),
+    ("heave", 2): ("lqg_heave", "lqg_heave_full"),
+    ("offshore", 2): ("lqg_offshore", "lqg_offshore_full"),
 }
 #: The env kwargs of ``--loads-off``: the nominal task without vessel forcing and current.
 LOADS_OFF = {"vessel_disturbance": "none", "distributed_load": "none"}
@@ -83,6 +82,14 @@ def scenario_of(env_id: str) -> str | None:
     from riser_gym.registration import suite_env_ids
 
     return suite_env_ids().get(env_id, {}).get("scenario")
+
+
+def references_of(env_id: str) -> tuple[str, str]:
+    """``(design, full-information reference)`` of ``env_id`` (:data:`TASK_REFERENCES`)."""
+    from riser_gym.registration import suite_env_ids
+
+    kwargs = suite_env_ids().get(env_id, {})
+    return TASK_REFERENCES[kwargs.get("scenario"), kwargs.get("suite_version", 1)]
 
 
 def make_episodes(env_id: str, seeds, env_kwargs: dict | None = None):
@@ -208,7 +215,7 @@ def optimise(
     env_kwargs = LOADS_OFF if loads_off else {}
     if loads_off and env_id != "RiserVessel3D-v1":
         raise ValueError("--loads-off is the nominal task's validation (RiserVessel3D-v1)")
-    design = WARM_STARTS[scenario_of(env_id)]
+    design = references_of(env_id)[0]
     seeds = np.arange(first_seed, first_seed + episodes)
     settings = {"env": env_id, "env_kwargs": env_kwargs, "seeds": seeds.tolist(), "design": design}
     if horizon is not None:
@@ -312,7 +319,7 @@ def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=pri
     state = _read_state(path)
     env_kwargs = state["settings"]["env_kwargs"]
     begin = time.perf_counter()
-    full = FULL_INFORMATION[scenario_of(env_id)]
+    full = references_of(env_id)[1]
     horizon = state["actions"].shape[1]
     if "full_cost" not in state:  # once: the reference's plans evaluated as a start
         full_actions, full_cost = policy_actions(env_id, full, state["seeds"], env_kwargs, horizon)

@@ -20,7 +20,12 @@ from tests.limits import EVALUATION_RTOL, FLOAT32_ULP, assert_observations_agree
 NO_NOISE = {"displacement_noise": 0.0, "slope_noise": 0.0}
 #: The simulator each suite task steps, as tests/limits.py's DRIFT names it (the actuator's
 #: thrusters act outside the simulator, on the random plant).
-DRIFT_SCENARIO = {"RiserActuatorHard-v1": "random", "RiserVIVHard-v1": "viv", "RiserHeaveHard-v1": "heave"}
+DRIFT_SCENARIO = {
+    "RiserActuatorHard-v1": "random",
+    "RiserVIVHard-v1": "viv",
+    "RiserVIVHard-v2": "viv",  # its cost on the vibration about the episode's mean shape
+    "RiserHeaveHard-v1": "heave",
+}
 #: The wake state's rows, as DRIFT names them.
 WAKE_ROWS = ("wake_variable", "wake_rate", "wake_acceleration")
 

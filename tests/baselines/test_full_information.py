@@ -10,18 +10,26 @@ import pytest
 import riser_gym  # noqa: F401  (registers the ids)
 from baselines.full_information import REFERENCES, true_state_reader
 from baselines.registry import baseline_class
-from results.bounds import FULL_INFORMATION, WARM_STARTS, scenario_of, task_kwargs
+from results.bounds import references_of, task_kwargs
 
 #: The tasks whose references are checked. Not here (their designs take minutes to build on CI's
 #: cores): the heave reference (the same mixin on the filter LQG's update feeds) and the wake
 #: reference (its frame and wake-state mapping is not yet under test).
-TASKS = ("RiserVessel3DRandom-v1", "RiserSensorFaultsHard-v1", "RiserActuatorHard-v1")
+TASKS = (
+    "RiserVessel3DRandom-v1",
+    "RiserSensorFaultsHard-v1",
+    "RiserActuatorHard-v1",
+    "RiserVIVHard-v2",
+    "RiserOffshoreHard-v2",
+)
 
 
 @pytest.mark.parametrize("env_id", TASKS)
 def test_a_full_information_reference_never_reads_the_observation(env_id):
-    scenario = scenario_of(env_id)
-    reference, design = REFERENCES[FULL_INFORMATION[scenario]], baseline_class(WARM_STARTS[scenario])
+    reference_name = references_of(env_id)[1]
+    # the sensor-based design the reference is the full-information form of (on VIV v2 not the
+    # task's best design, zero control, which reads no observation)
+    reference, design = REFERENCES[reference_name], baseline_class(reference_name.removesuffix("_full"))
     vec = gym.make_vec(env_id, num_envs=2, **task_kwargs(env_id))
     observation, _ = vec.reset(seed=20_000)
     honest, fooled = reference.from_env(vec), reference.from_env(vec)
