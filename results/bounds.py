@@ -307,14 +307,26 @@ def optimise(
     return state
 
 
-def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=print) -> dict:
-    """Score the full-information reference on the episodes, take its commands as the plan of an
-    episode where they cost less than the search's (a causal policy's commands are an open-loop
-    plan too: the bound is never above ``J_full``; the summary says where this happened, a sign
-    that the search has not converged there), replay every plan in the env, and write
-    ``out/<name>.json``; returns the summary."""
+def _offer(env_id: str, state: dict, actions: np.ndarray, env_kwargs: dict) -> None:
+    """Evaluate the open-loop plans ``actions`` on the torch model of ``state``'s episodes and take
+    each where it costs less than the best found (appended to the history)."""
     import torch
 
+    vec = make_episodes(env_id, state["seeds"], env_kwargs)
+    with torch.no_grad():
+        values = torch_costs(vec, torch.as_tensor(actions)).numpy()
+    vec.close()
+    better = values < state["best_cost"]
+    state["actions"][better], state["best_cost"][better] = actions[better], values[better]
+    state["history"] = np.vstack([state["history"], values])
+
+
+def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=print) -> dict:
+    """Score the full-information reference and zero control on the episodes, take their commands
+    as the plan of an episode where they cost less than the search's (a causal policy's commands
+    are an open-loop plan too: the bound is never above ``J_full`` or ``J_zero``; the summary says
+    where ``J_full``'s plan was taken, a sign that the search has not converged there), replay
+    every plan in the env, and write ``out/<name>.json``; returns the summary."""
     path = out / f"{name_of(env_id, loads_off)}.npz"
     state = _read_state(path)
     env_kwargs = state["settings"]["env_kwargs"]
@@ -323,13 +335,13 @@ def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=pri
     horizon = state["actions"].shape[1]
     if "full_cost" not in state:  # once: the reference's plans evaluated as a start
         full_actions, full_cost = policy_actions(env_id, full, state["seeds"], env_kwargs, horizon)
-        vec = make_episodes(env_id, state["seeds"], env_kwargs)
-        with torch.no_grad():
-            values = torch_costs(vec, torch.as_tensor(full_actions)).numpy()
-        vec.close()
-        from_full = values < state["best_cost"]
-        state["actions"][from_full], state["best_cost"][from_full] = full_actions[from_full], values[from_full]
-        state.update(history=np.vstack([state["history"], values]), full_cost=full_cost, full_torch_cost=values)
+        _offer(env_id, state, full_actions, env_kwargs)
+        state.update(full_cost=full_cost, full_torch_cost=state["history"][-1])
+        _write_state(path, state)
+    if "zero_cost" not in state:  # once: zero control's plan (no force) evaluated as a start
+        zero_actions, zero_cost = policy_actions(env_id, "zero", state["seeds"], env_kwargs, horizon)
+        _offer(env_id, state, zero_actions, env_kwargs)
+        state.update(zero_cost=zero_cost)
         _write_state(path, state)
     full_cost = state["full_cost"]
     from_full = state["best_cost"] >= state["full_torch_cost"]  # the search has not beaten J_full's plan
@@ -350,6 +362,7 @@ def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=pri
         "start_from": state["settings"].get("start_from"),
         "full_information": full,
         "full_information_cost": full_cost.tolist(),
+        "zero_cost": state["zero_cost"].tolist(),
     }
     if loads_off:
         from baselines.lqg import LQGController, lq_optimal_cost
@@ -362,16 +375,30 @@ def finish(env_id: str, loads_off: bool = False, out: Path = BOUNDS_DIR, log=pri
     return summary
 
 
+#: A task whose best design is within this share of its bound is solved (issue 34):
+#: ``(J_design - J_clair) / J_design`` below it.
+SOLVED_HEADROOM = 0.05
+
+
 def headroom(summary: dict) -> dict:
-    """Means over the episodes: the design's, the full-information and the clairvoyant cost, and
-    the design's headroom ``(J_design - J_clair) / J_design`` with its estimation part
-    ``(J_design - J_full) / J_design`` and its preview part ``(J_full - J_clair) / J_design``."""
+    """Means over the episodes: the design's, the full-information, zero control's and the
+    clairvoyant cost; the design's headroom ``(J_design - J_clair) / J_design`` with its estimation
+    part ``(J_design - J_full) / J_design`` and its preview part ``(J_full - J_clair) / J_design``;
+    whether the task is solved (:data:`SOLVED_HEADROOM`); and the design's bound-normalised score
+    (:func:`riser_gym.protocol.bound_normalized_score`; ``None`` where the bound is zero control's
+    own cost, which leaves no scale)."""
+    from riser_gym.protocol import bound_normalized_score
+
     design = float(np.mean(summary["design_cost"]))
     clair = float(np.mean(summary["clairvoyant_cost"]))
     out = {"design": design, "clairvoyant": clair, "headroom": (design - clair) / design}
+    out["solved"] = out["headroom"] < SOLVED_HEADROOM
     if "full_information_cost" in summary:
         full = float(np.mean(summary["full_information_cost"]))
         out.update(full=full, estimation=(design - full) / design, preview=(full - clair) / design)
+    if "zero_cost" in summary:
+        zero = out["zero"] = float(np.mean(summary["zero_cost"]))
+        out["design_score"] = float(bound_normalized_score(design, zero, clair)) if zero > clair else None
     return out
 
 
@@ -389,32 +416,40 @@ def write_page(out: Path = BOUNDS_DIR, page: Path = PAGE) -> str:
         taken = sum(s.get("plan_is_full_information", []))
         if taken:
             also += f"; on {taken} of {len(s['seeds'])} episodes `J_full`'s commands beat the search's plan"
+        zero = f"{h['zero']:.2f}" if "zero" in h else "-"
+        score = "-" if h.get("design_score") is None else f"{h['design_score']:.2f}"
+        solved = "**solved**" if h["solved"] else "no"
         rows.append(
-            f"| `{name}` | {seeds} | {h['design']:.2f} (`{s['design']}`) | {full} | {h['clairvoyant']:.2f} | "
-            f"{100 * h['headroom']:.1f} % | {split} | {s['iterations']} / {s['evaluations']}{also} | "
-            f"{s['optimisation_wall_s'] / 60:.0f} min |"
+            f"| `{name}` | {seeds} | {zero} | {h['design']:.2f} (`{s['design']}`) | {full} | {h['clairvoyant']:.2f} | "
+            f"{100 * h['headroom']:.1f} % | {solved} | {split} | {score} | "
+            f"{s['iterations']} / {s['evaluations']}{also} | {s['optimisation_wall_s'] / 60:.0f} min |"
         )
         if "lq_optimal_cost" in s:
             lq = s["lq_optimal_cost"]
             rows.append(
-                f"| | | | | `lq_optimal_cost` {lq:.2f}: the bound is {100 * (h['clairvoyant'] / lq - 1):+.2f} % "
-                "from it | | | | |"
+                f"| | | | | | `lq_optimal_cost` {lq:.2f}: the bound is {100 * (h['clairvoyant'] / lq - 1):+.2f} % "
+                "from it | | | | | | |"
             )
     text = (
         "# How much is left to win: the clairvoyant bound per task\n\n"
         "Generated by `python -m results.bounds` (module docstring: the method). Per task, on its test "
-        "split's first episodes: the best model-based design's mean cost `J_design`, the full-information "
+        "split's first episodes: zero control's mean cost `J_zero`, the best model-based design's `J_design`, "
+        "the full-information "
         "reference `J_full` (the design's law on the simulator's true state: what better estimation alone "
         "buys; `baselines/full_information.py`), the clairvoyant bound `J_clair` (the least cost found by "
         "optimising each episode's open-loop action sequence with the whole future known, through the "
         "thrusters, from the design's and `J_full`'s commands, replayed in the env), the headroom "
         "`(J_design - J_clair) / J_design` and its split "
-        "into estimation `(J_design - J_full) / J_design` and preview `(J_full - J_clair) / J_design`. "
+        "into estimation `(J_design - J_full) / J_design` and preview `(J_full - J_clair) / J_design`, "
+        f"solved where the headroom is below {100 * SOLVED_HEADROOM:.0f} %, the design's bound-normalised score "
+        "`(J_zero - J) / (J_zero - J_clair)` (0 = zero control, 1 = the bound), "
         "L-BFGS iterations / cost evaluations, and the optimisation's wall time on the project's shared "
         "2-core machine (one torch thread, niced, beside other work). The bound is a local search's result: "
         "an upper estimate of the open-loop optimum, so the headroom is a lower estimate of what is left.\n\n"
-        "| task | seeds | `J_design` | `J_full` | `J_clair` | headroom | estimation / preview | "
-        "iterations / evaluations | wall time |\n|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) + "\n"
+        "| task | seeds | `J_zero` | `J_design` | `J_full` | `J_clair` | headroom | solved | estimation / preview | "
+        "design's score | iterations / evaluations | wall time |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+        + "\n".join(rows)
+        + "\n"
     )
     page.write_text(text)
     return text

@@ -37,7 +37,17 @@ from __future__ import annotations
 import importlib
 from types import MappingProxyType
 
-__all__ = ["LEVELS", "SCENARIOS", "SCENARIOS_V2", "SPLITS", "VERSIONS", "scenario_kwargs", "suite", "suite_id"]
+__all__ = [
+    "LEVELS",
+    "SCENARIOS",
+    "SCENARIOS_V2",
+    "SPLITS",
+    "VERSIONS",
+    "earlier_twin",
+    "scenario_kwargs",
+    "suite",
+    "suite_id",
+]
 
 #: Scenario name -> (the module whose ``LEVELS`` defines it, the name in ids and tables).
 SCENARIOS = MappingProxyType(
@@ -95,6 +105,19 @@ def scenario_kwargs(scenario: str, level: str, split: str = "train", version: in
     scenarios, attribute = _TABLES[version]
     table = getattr(importlib.import_module(scenarios[scenario][0]), attribute)
     return _copy(table[level][split])
+
+
+def earlier_twin(scenario: str, level: str, version: int) -> str | None:
+    """The id of the same task in an earlier version of the suite (every split's settings equal:
+    the same episodes seed by seed, so its committed results are this task's), or ``None``."""
+    _check(scenario, level, "train", version)
+    for earlier in VERSIONS[: VERSIONS.index(version)]:
+        if scenario in _TABLES[earlier][0] and all(
+            scenario_kwargs(scenario, level, split, earlier) == scenario_kwargs(scenario, level, split, version)
+            for split in SPLITS
+        ):
+            return suite_id(scenario, level, earlier)
+    return None
 
 
 def _copy(value):

@@ -158,6 +158,24 @@ def test_every_suite_task_is_deterministic_given_a_seed(scenario, level, env_id)
     assert not np.array_equal(first[1], other[1])  # the seed matters
 
 
+def test_a_v2_task_unchanged_from_v1_is_v1_s_episodes_and_a_changed_one_has_no_twin():
+    """The committed v1 results stand for a v2 task only where it is the same task: its twin's
+    rollouts are its own, step for step, on both splits; the v2 tasks whose mechanism changed have none."""
+    twins = {env_id: scenarios.earlier_twin(s, level, 2) for s, level, env_id in SUITE_V2}
+    assert twins["RiserActuatorHard-v2"] == "RiserActuatorHard-v1"
+    assert twins["RiserSensorFaultsHard-v2"] == "RiserSensorFaultsHard-v1"
+    for changed in ("VIV", "Heave", "Offshore"):
+        assert all(twins[f"Riser{changed}{level}-v2"] is None for level in ("Easy", "Medium", "Hard"))
+    for split in scenarios.SPLITS:
+        v1, v2 = (
+            _rollout("RiserSensorFaultsHard-v1", 20_003, split),
+            _rollout("RiserSensorFaultsHard-v2", 20_003, split),
+        )
+        np.testing.assert_array_equal(v1[0], v2[0])
+        np.testing.assert_array_equal(v1[1], v2[1])
+    assert scenarios.earlier_twin("actuator", "hard", 1) is None  # nothing before v1
+
+
 @pytest.mark.parametrize("scenario", list(scenarios.SCENARIOS))
 def test_splits_differ_and_levels_differ(scenario):
     for level in scenarios.LEVELS:

@@ -46,9 +46,12 @@ def test_replaying_a_committed_plan_in_the_env_reproduces_its_bound(path):
 
 
 def _committed_episodes(env_id: str) -> list[dict]:
-    """Every committed test-split episode cost of ``env_id`` (the suite's and the base tasks' CSVs)."""
+    """Every committed test-split episode cost of ``env_id`` (the suite's and the base tasks' CSVs;
+    a v2 task unchanged from v1 has v1's episodes, :func:`results.suite.episodes_task`)."""
+    from results.suite import episodes_task
+
     rows = []
-    for path in (RESULTS / "suite" / env_id / "episodes.csv", RESULTS / env_id / "episodes.csv"):
+    for path in (RESULTS / "suite" / episodes_task(env_id) / "episodes.csv", RESULTS / env_id / "episodes.csv"):
         if path.exists():
             with path.open() as handle:
                 rows += [
