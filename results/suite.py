@@ -47,6 +47,8 @@ CURVES = ROOT / "results" / "suite_curves.png"
 README = ROOT / "README.md"
 #: The README's suite table sits between these (written by :func:`main`, checked by the tests).
 README_MARKERS = ("<!-- suite:table -->", "<!-- /suite:table -->")
+#: And its summary of suite v2's headroom (:func:`readme_headroom`).
+README_HEADROOM_MARKERS = ("<!-- suite:headroom -->", "<!-- /suite:headroom -->")
 #: The base task every design's nominal score is measured on.
 BASE_TASK = SUITE_BASE_ID
 #: The model-based baselines scored on every task (names of ``baselines/registry.py``); each
@@ -58,9 +60,13 @@ def task_baselines(env_id: str) -> tuple[str, ...]:
     """The baselines scored on ``env_id``: :data:`SUITE_BASELINES` and its scenario's designs; on
     the base task every scenario's designs (each one's nominal score: LQG's where the design
     is LQG with its scenario off, its own where it knows more, as ``lqg_heave`` the tension)."""
+    from riser_gym.registration import suite_env_ids
+
     if env_id == BASE_TASK:
         return SUITE_BASELINES + tuple(n for s in scenarios.SCENARIOS for n in scenario_baselines(s))
-    scenario = next((s for s, _, e in suite_tasks() if e == env_id), None)
+    scenario = suite_env_ids().get(env_id, {}).get("scenario")
+    if scenario == "offshore":  # every scenario at once: every scenario's designs, and the composed one
+        return SUITE_BASELINES + tuple(n for s in scenarios.SCENARIOS_V2 for n in scenario_baselines(s))
     return SUITE_BASELINES + (scenario_baselines(scenario) if scenario else ())
 
 
@@ -81,6 +87,85 @@ EPISODE_FILES = {"test": "episodes.csv", "train": "train_split_episodes.csv"}
 def hard_tasks(tasks=None) -> list[str]:
     """The env ids of the hard level of ``tasks`` (default :func:`suite_tasks`), in table order."""
     return [env_id for _, level, env_id in (tasks or suite_tasks()) if level == "hard"]
+
+
+def v2_hard_tasks() -> list[str]:
+    """The hard level of every suite-v2 family (the composite ``offshore`` included), in table order:
+    scored beside the v1 table with their clairvoyant bounds (:func:`headroom_entries`)."""
+    return [levels["hard"] for levels in scenarios.suite(2).values()]
+
+
+def episodes_task(env_id: str) -> str:
+    """The task whose committed episodes are ``env_id``'s: its earlier version where the settings are
+    unchanged (:func:`riser_gym.scenarios.earlier_twin`: the same episodes seed by seed), else itself."""
+    from riser_gym.registration import suite_env_ids
+
+    kwargs = suite_env_ids().get(env_id, {})
+    if kwargs.get("suite_version", 1) == 1 or "scenario" not in kwargs:
+        return env_id
+    return scenarios.earlier_twin(kwargs["scenario"], kwargs["level"], kwargs["suite_version"]) or env_id
+
+
+#: The tasks of the headroom table (:func:`headroom_entries`): the base tasks and suite v2's hard ones.
+HEADROOM_TASKS = ("RiserVessel3D-v1", BASE_TASK)
+
+
+def headroom_entries() -> dict[str, dict | None]:
+    """Per task of :data:`HEADROOM_TASKS` and :func:`v2_hard_tasks` with a committed bound
+    (``results/bounds/<task>.json``; ``None`` where it has none yet), on the bound's episodes:
+    zero control's, the best design's, the full-information and the clairvoyant cost (each mean
+    with its 95 % interval over the episodes), the headroom and whether the task is solved
+    (:func:`results.bounds.headroom`), and every committed method's mean cost on those episodes with
+    its bound-normalised score and the share of the design's headroom it closes,
+    ``(J_design - J) / (J_design - J_clair)`` (above 0: better than the design)."""
+    from agents.reporting import summarize
+    from results import bounds
+
+    out: dict[str, dict | None] = {}
+    for env_id in [*HEADROOM_TASKS, *v2_hard_tasks()]:
+        path = bounds.BOUNDS_DIR / f"{env_id}.json"
+        if not path.is_file():
+            out[env_id] = None
+            continue
+        summary = json.loads(path.read_text())
+        h = bounds.headroom(summary)
+        seeds = summary["seeds"]
+        entry = {
+            "seeds": seeds,
+            "episodes_of": episodes_task(env_id),
+            "design": summary["design"],
+            "full_information": summary["full_information"],
+            **{key: summarize(summary[key]) for key in ("zero_cost", "design_cost", "full_information_cost")},
+            "clairvoyant_cost": summarize(summary["clairvoyant_cost"]),
+            **{key: h[key] for key in ("headroom", "solved", "estimation", "preview")},
+            # the headroom's 95 % half-width: the paired per-episode differences J_design - J_clair
+            "headroom_ci95": summarize(np.subtract(summary["design_cost"], summary["clairvoyant_cost"]))["ci95"]
+            / h["design"],
+            "methods": {},
+        }
+        committed = OUT / entry["episodes_of"] / EPISODE_FILES["test"]
+        if env_id not in (BASE_TASK, "RiserVessel3D-v1") and committed.is_file():
+            costs = {
+                name: {seed: by_seed[seed] for seed in seeds}
+                for name, by_seed in read_costs(env_id).items()
+                if set(seeds) <= set(by_seed)
+            }
+            span = h["design"] - h["clairvoyant"]
+            for name, runs in method_runs(costs).items():
+                cost = float(runs.mean())
+                score = (
+                    None
+                    if h.get("design_score") is None
+                    else float(protocol.bound_normalized_score(cost, h["zero"], h["clairvoyant"]))
+                )
+                entry["methods"][name] = {
+                    "cost": cost,
+                    "score": score,
+                    "closed": (h["design"] - cost) / span if span > 0 else None,
+                    "learned": name not in BASELINE_NAMES,
+                }
+        out[env_id] = entry
+    return out
 
 
 def _check_split(split: str) -> None:
@@ -145,7 +230,7 @@ def read_costs(env_id: str, split: str = "test") -> dict[str, dict[int, float]]:
     from riser_gym.registration import check_task_id
 
     _check_split(split)
-    path = OUT / env_id / EPISODE_FILES[split]
+    path = OUT / episodes_task(env_id) / EPISODE_FILES[split]
     if not path.is_file():
         check_task_id(env_id)  # a task that is not the suite's: say so first
         raise ValueError(
@@ -320,6 +405,7 @@ def build(tasks=None) -> dict:
         "tasks": per_task,
         "methods": methods,
         "aggregates": aggregates,
+        "headroom": headroom_entries(),
         "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
         "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in hard_ids},
         "transfer": transfer(),
@@ -368,6 +454,7 @@ def markdown(data: dict) -> str:
         "scenario adds its model to (each design's nominal score).",
         "",
     ]
+    lines += _headroom_lines(data)
     lines += _head_to_head_lines(data)
     lines += _transfer_lines(data)
     lines += _nominal_lines(data)
@@ -461,6 +548,84 @@ def _nominal_lines(data: dict) -> list[str]:
     return [*lines, ""]
 
 
+def _pm(stat: dict) -> str:
+    return _stat(stat, 1 if stat["mean"] >= 100 else 2)
+
+
+def _percent(entry: dict) -> str:
+    """The headroom in per cent, with its paired 95 % half-width where there are episodes to give one."""
+    half = entry["headroom_ci95"]
+    return f"{100 * entry['headroom']:.1f} %" + ("" if not math.isfinite(half) else f" ± {100 * half:.1f}")
+
+
+def _best_learned(entry: dict) -> str | None:
+    learned = [n for n, m in entry["methods"].items() if m["learned"]]
+    return min(learned, key=lambda n: entry["methods"][n]["cost"]) if learned else None
+
+
+def readme_headroom(data: dict) -> str:
+    """The README's summary of suite v2's hard tasks: per task how much is left below its best
+    design (the headroom and its estimation part), and how much of it the best learned method takes."""
+    lines = [
+        "| v2 hard task | best design | left (of it, estimation) | best learned: share closed |",
+        "|---|---|---|---|",
+    ]
+    for env_id in v2_hard_tasks():
+        e = data["headroom"].get(env_id)
+        if e is None:
+            lines.append(f"| `{env_id}` | - | no bound yet | - |")
+            continue
+        best = _best_learned(e)
+        closed = "none trained" if best is None else f"{best}: {100 * e['methods'][best]['closed']:+.0f} %"
+        solved = ", solved" if e["solved"] else ""
+        lines.append(
+            f"| `{env_id}` | `{e['design']}` | {_percent(e)} ({100 * e['estimation']:.1f}){solved} | {closed} |"
+        )
+    return "\n".join(lines)
+
+
+def _headroom_lines(data: dict) -> list[str]:
+    """Suite v2's headroom table (:func:`headroom_entries`): per task its references and bound,
+    the headroom and whether it is solved, and the best learned method on the bound's episodes."""
+    from results import bounds
+
+    entries = data.get("headroom", {})
+    lines = [
+        "How much is left to win (suite v2's hard tasks and the base tasks; `python -m results.bounds` writes "
+        "the bounds, results/bounds.md the method): on each bound's test episodes, zero control's cost "
+        "`J_zero`, the best model-based design's `J_design`, the full-information reference `J_full` (the "
+        "design's law on the true state) and the clairvoyant bound `J_clair` (mean ± 95% half-width over the "
+        "episodes); the headroom `(J_design - J_clair) / J_design`, split into estimation and preview; "
+        f"solved where it is below {100 * bounds.SOLVED_HEADROOM:.0f} %. The best learned method's cost on "
+        "the same episodes, its bound-normalised score `(J_zero - J) / (J_zero - J_clair)` (0 = zero "
+        "control, 1 = the bound) and the share of the design's headroom it closes (negative: worse than the "
+        "design). A task whose settings are unchanged from v1 (actuator, sensor faults) is v1's episodes.",
+        "",
+        "| task | episodes | `J_zero` | `J_design` | `J_full` | `J_clair` | headroom (estimation / preview) | "
+        "solved | best learned: cost, score, headroom closed |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for env_id, e in entries.items():
+        if e is None:
+            lines.append(f"| `{env_id}` | no bound yet | | | | | | | |")
+            continue
+        best = _best_learned(e)
+        if best is None:
+            agent = "none trained" if env_id not in HEADROOM_TASKS else "-"
+        else:
+            m = e["methods"][best]
+            score = "-" if m["score"] is None else f"{m['score']:.2f}"
+            closed = "-" if m["closed"] is None else f"{100 * m['closed']:+.0f} %"
+            agent = f"{best}: {m['cost']:.2f}, {score}, {closed}"
+        lines.append(
+            f"| `{env_id}` | {len(e['seeds'])} | {_pm(e['zero_cost'])} | {_pm(e['design_cost'])} (`{e['design']}`) | "
+            f"{_pm(e['full_information_cost'])} | {_pm(e['clairvoyant_cost'])} | {_percent(e)} "
+            f"({100 * e['estimation']:.1f} / {100 * e['preview']:.1f}) | {'**yes**' if e['solved'] else 'no'} | "
+            f"{agent} |"
+        )
+    return [*lines, ""]
+
+
 def _head_to_head_lines(data: dict) -> list[str]:
     rows = [(env_id, "any", h) for env_id, h in data["head_to_head"].items() if h]
     rows += [
@@ -545,6 +710,8 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     suite_ids = [env_id for *_, env_id in suite_tasks()]
     env_ids = [BASE_TASK, *suite_ids] if args.split == "test" else suite_ids
+    if args.split == "test":  # suite v2's hard tasks, where their episodes are not v1's
+        env_ids += [env_id for env_id in v2_hard_tasks() if episodes_task(env_id) == env_id]
 
     def fail(message: str) -> None:  # one line, as the CLIs answer
         parser.exit(2, f"results.suite: error: {message}\n")
@@ -567,7 +734,8 @@ def main(argv=None) -> None:
     plot_curves(CURVES)
     from results.aggregate import with_table
 
-    README.write_text(with_table(README.read_text(), readme_table(data), README_MARKERS))
+    readme = with_table(README.read_text(), readme_table(data), README_MARKERS)
+    README.write_text(with_table(readme, readme_headroom(data), README_HEADROOM_MARKERS))
     print("wrote", ", ".join(str(p.relative_to(ROOT)) for p in (TABLE, DATA, FIGURE, CURVES, README)))
 
 

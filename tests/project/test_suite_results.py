@@ -45,6 +45,36 @@ def test_the_committed_pages_are_what_the_generator_makes(data):
     readme = suite.README.read_text()
     start, end = suite.README_MARKERS
     assert readme.split(start, 1)[1].split(end, 1)[0].strip() == suite.readme_table(data)
+    start, end = suite.README_HEADROOM_MARKERS
+    assert readme.split(start, 1)[1].split(end, 1)[0].strip() == suite.readme_headroom(data)
+
+
+def test_the_headroom_table_scores_every_method_on_the_bounds_episodes(data):
+    """Suite v2's headroom (issue 34): every v2 hard task and the composite are in it; on a bound's
+    episodes zero control scores 0 and the design closes none of its own headroom; solved is the
+    5 % rule; no committed method is below the bound; a v2 task unchanged from v1 has v1's episodes."""
+    from results import bounds
+
+    entries = data["headroom"]
+    assert set(suite.v2_hard_tasks()) <= set(entries) and "RiserOffshoreHard-v2" in entries
+    assert entries["RiserActuatorHard-v2"]["episodes_of"] == "RiserActuatorHard-v1"
+    checked = 0
+    for env_id, entry in entries.items():
+        if entry is None:
+            continue
+        assert entry["solved"] == (entry["headroom"] < bounds.SOLVED_HEADROOM)
+        methods = entry["methods"]
+        if "zero" in methods:
+            assert methods["zero"]["score"] == pytest.approx(0.0, abs=1e-6)  # episodes.csv: 8 digits
+            assert methods["zero"]["cost"] == pytest.approx(entry["zero_cost"]["mean"], rel=1e-6)
+        if entry["design"] in methods:
+            assert methods[entry["design"]]["closed"] == pytest.approx(0.0, abs=1e-6)
+            checked += 1
+        for name, method in methods.items():
+            assert method["cost"] >= entry["clairvoyant_cost"]["mean"] * (1 - 1e-6), (env_id, name)
+            if method["score"] is not None:
+                assert method["score"] <= 1.0 + 1e-6, (env_id, name)
+    assert checked >= 2
 
 
 def test_every_suite_model_in_the_manifest_is_scored(data):
