@@ -164,12 +164,9 @@ def suite_levels_v2() -> str:
     for scenario, levels in riser_gym.suite(2).items():
         for level, env_id in levels.items():
             if scenario == "offshore":
-                from riser_gym.offshore import COMPONENT_LEVELS
-
-                other = ", ".join(f"{name}'s {lv}" for name, lv in COMPONENT_LEVELS.get(level, {}).items())
                 lines.append(
-                    f"| {scenario} | {level} | `{env_id}` | the four scenarios' v2 {level} training splits"
-                    f"{f' ({other})' if other else ''} | their test splits |"
+                    f"| {scenario} | {level} | `{env_id}` | the four scenarios' v2 {level} training splits "
+                    "| their test splits |"
                 )
                 continue
             settings = [scenarios.scenario_kwargs(scenario, level, split, 2) for split in scenarios.SPLITS]

@@ -221,12 +221,24 @@ class HeaveTension:
             tension_capacity=self.tension_capacity,
         )
 
+    @property
+    def largest_heave(self) -> float:
+        """An upper bound [m] of ``|eta(t)|`` over every draw: the amplitudes sum to at most
+        ``sqrt(2 n) R Hs / 4`` (Cauchy-Schwarz, the variance fixed)."""
+        return math.sqrt(2.0 * self.n_components) * self.heave_response * self.significant_height[1] / 4.0
+
     def largest_tension(self, tension: float) -> float:
-        """An upper bound [N] of the top tension over every draw, for pre-tension ``tension``: the
-        heave's amplitudes sum to at most ``sqrt(2 n) R Hs / 4`` (Cauchy-Schwarz, variance fixed)."""
-        heave = math.sqrt(2.0 * self.n_components) * self.heave_response * self.significant_height[1] / 4.0
+        """An upper bound [N] of the top tension over every draw, for pre-tension ``tension``."""
+        heave = self.largest_heave
         free = tension + self.tensioner_stiffness * heave + self.end_stop_stiffness * max(0.0, heave - self.stroke)
         return min(free, self.tension_capacity * tension)
+
+    def smallest_tension(self, tension: float) -> float:
+        """A lower bound [N] of the top tension over every draw, for pre-tension ``tension`` (0: some
+        draw can slacken the riser)."""
+        heave = self.largest_heave
+        free = tension - self.tensioner_stiffness * heave - self.end_stop_stiffness * max(0.0, heave - self.stroke)
+        return max(free, 0.0)
 
     def draw(self, rng: np.random.Generator) -> TensionerHeave:
         """One episode's :class:`TensionerHeave`."""
@@ -286,21 +298,18 @@ def _v2_heave(height: list[float], period: list[float], stiffness: float = 5.0e7
 #: tongue of the vessel-swing mode (``omega_1`` = 0.175 rad/s nominal; the mode the top end
 #: damps, its top participation 1.0), a narrow-band swell (JONSWAP ``gamma = 10``, four
 #: components within +-10 % of the peak) at twice its frequency (``Tp`` near 18 s), on a
-#: tensioner five times the v1 one's stiffness (5e7 N/m, still within the 5 m stroke: the
-#: heave's amplitude ``sqrt(2) Hs / 4`` is 2.8-3.9 m). The tension's relative swing ``delta =
-#: k_t a / T0`` is 0.3-0.6, so the mode's Mathieu growth rate ``delta omega_1 / 4`` (0.013-0.027
-#: 1/s) exceeds its damping ``d_a / 2 M`` (0.008 1/s): the uncontrolled riser is parametrically
-#: unstable (tests/envs/test_heave.py measures the growth against the chart). The splits differ
-#: in the sea's height; the levels in it. The hard level's tensioner is stiffer still (7.5e7 N/m,
-#: its relief capacity 2 ``T0``): ``delta`` 0.6-0.9, the riser near slack in the troughs. At
-#: 5e7 N/m the swing added 7 % to LQG's cost on the hard level's test split (the suite's criterion
-#: asks 20 %); at 7.5e7 N/m 46 % (``results/studies/mechanism.md``); at 1e8 N/m half the episodes
-#: crash under LQG.
+#: tensioner five times the v1 one's stiffness (5e7 N/m). The tension's relative swing ``delta =
+#: k_t a / T0`` (``a = sqrt(2) Hs / 4``) is 0.18-0.40, so the mode's Mathieu growth rate ``delta
+#: omega_1 / 4`` (0.008-0.017 1/s) is at (easy) or above (medium, hard) its damping ``d_a / 2 M``
+#: (0.008 1/s): the uncontrolled riser is parametrically unstable (tests/envs/test_heave_v2.py
+#: measures the growth against the chart). No draw of any level can slacken the riser (:meth:`HeaveTension.smallest_tension` on the
+#: random task's softest plant, 0.8 ``T0``, is positive; tested): a slack riser has no transverse
+#: stiffness but its bending, and the current and the vessel bow it past the displacement limit
+#: under every policy, a failure of the tensioner rather than a control task (at the first v2 hard
+#: level, 7.5e7 N/m and 10-11 m seas, 11 of 20 test episodes slackened and every policy crashed on
+#: 7; results/studies/mechanism.md). The splits differ in the sea's height; the levels in it.
 LEVELS_V2 = {
-    "easy": {"train": _v2_heave([4.0, 6.0], [16.0, 20.0]), "test": _v2_heave([6.0, 7.0], [16.0, 20.0])},
-    "medium": {"train": _v2_heave([6.0, 8.0], [16.0, 20.0]), "test": _v2_heave([8.0, 9.0], [16.0, 20.0])},
-    "hard": {
-        "train": _v2_heave([8.0, 10.0], [16.0, 20.0], stiffness=7.5e7, capacity=2.0),
-        "test": _v2_heave([10.0, 11.0], [16.0, 20.0], stiffness=7.5e7, capacity=2.0),
-    },
+    "easy": {"train": _v2_heave([3.0, 3.5], [16.0, 20.0]), "test": _v2_heave([3.5, 4.0], [16.0, 20.0])},
+    "medium": {"train": _v2_heave([4.5, 5.0], [16.0, 20.0]), "test": _v2_heave([5.0, 5.5], [16.0, 20.0])},
+    "hard": {"train": _v2_heave([5.5, 6.25], [16.0, 20.0]), "test": _v2_heave([6.25, 6.75], [16.0, 20.0])},
 }

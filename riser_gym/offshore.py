@@ -4,8 +4,7 @@ A riser in service has vortex-induced vibration, heave-driven tension, slow thru
 sensors together; composing them is where a hand design gets hard (each scenario-aware design of
 :mod:`baselines.aware` is a separate augmentation) and where learning is claimed to help. Each
 level of :data:`LEVELS_V2` is the union of the four scenarios' version-2 settings at the same
-level and split (less VIV's cost on the vibration about the mean shape, :data:`NOT_COMPOSED`;
-the hard level's sea is heave's medium one, :data:`COMPONENT_LEVELS`):
+level and split (less VIV's cost on the vibration about the mean shape, :data:`NOT_COMPOSED`):
 the wake oscillators and their current locking the riser's second mode (:mod:`riser_gym.wake`),
 the heave's swell in the vessel-swing mode's Mathieu tongue (:mod:`riser_gym.heave`), the
 actuator's saturation, rate limit, lag and delay (:mod:`riser_gym.envs.actuator`) and the
@@ -22,7 +21,7 @@ from types import MappingProxyType
 from riser_gym import heave, wake
 from riser_gym.envs import actuator, sensor_faults
 
-__all__ = ["COMPONENTS", "COMPONENT_LEVELS", "LEVELS_V2", "NOT_COMPOSED"]
+__all__ = ["COMPONENTS", "LEVELS_V2", "NOT_COMPOSED"]
 
 #: The scenarios composed, with the module whose ``LEVELS_V2`` each is read from.
 COMPONENTS = MappingProxyType({"viv": wake, "heave": heave, "actuator": actuator, "sensor_faults": sensor_faults})
@@ -38,20 +37,10 @@ COMPONENTS = MappingProxyType({"viv": wake, "heave": heave, "actuator": actuator
 NOT_COMPOSED = ("displacement_reference",)
 
 
-#: The component levels an offshore level takes where they are not its own name: on the hard level,
-#: heave's medium sea and tensioner (significant height 8-9 m on the test split, 5e7 N/m). With
-#: heave's hard ones (10-11 m, 7.5e7 N/m) the tension's troughs near slack let the 1 m/s current
-#: bow the riser past the 50 m limit: every policy, zero control and the composed design included,
-#: crashed on a test episode (results/studies/mechanism.md), which no causal design can prevent
-#: (the thrusters act across the riser, the tensioner along it).
-COMPONENT_LEVELS = MappingProxyType({"hard": MappingProxyType({"heave": "medium"})})
-
-
 def _compose(level: str, split: str) -> dict:
     out: dict = {}
     for name, module in COMPONENTS.items():
-        component_level = COMPONENT_LEVELS.get(level, {}).get(name, level)
-        settings = {k: v for k, v in module.LEVELS_V2[component_level][split].items() if k not in NOT_COMPOSED}
+        settings = {k: v for k, v in module.LEVELS_V2[level][split].items() if k not in NOT_COMPOSED}
         shared = set(out) & set(settings)
         if shared:
             raise ValueError(f"offshore: scenario {name!r} sets {sorted(shared)}, already set by another")

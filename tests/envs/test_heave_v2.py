@@ -76,3 +76,25 @@ def test_the_v2_hard_level_is_inside_the_tongue_and_its_pumping_beats_the_dampin
         delta = heave.tensioner_stiffness * math.sqrt(2.0) * heave.significant_height[0] / 4.0 / params.T
         assert delta * omega / 4.0 > 1.5 * damping
         assert math.sqrt(2.0) * heave.significant_height[1] / 4.0 < heave.stroke  # inside the stroke
+
+
+def test_no_draw_of_any_v2_level_can_slacken_the_riser():
+    """The heave's largest trough (its amplitudes' Cauchy-Schwarz bound) on the random task's
+    softest plant leaves the riser in tension on every level and split: a slack riser is a failure
+    of the tensioner that no top force prevents (the first v2 hard level slackened 11 of 20 test
+    episodes; riser_gym/heave.py). The bound is the heave's own: a drawn episode stays under it."""
+    from riser_gym.envs.randomization import DomainRandomization
+
+    softest = RiserParams().T * DomainRandomization().tension_scale[0]
+    for level in scenarios.LEVELS:
+        for split in scenarios.SPLITS:
+            heave = HeaveTension(**scenarios.scenario_kwargs("heave", level, split, 2)["heave"])
+            assert heave.smallest_tension(softest) > 0.0, (level, split)
+    rng = np.random.default_rng(0)
+    heave = HeaveTension(**scenarios.scenario_kwargs("heave", "hard", "test", 2)["heave"])
+    t = np.linspace(0.0, 100.0, 2001)
+    for _ in range(20):
+        drawn = heave.draw(rng)
+        assert np.abs(drawn.heave(t)).max() <= heave.largest_heave * (1 + 1e-12)
+    too_rough = HeaveTension(**{**heave.__dict__, "significant_height": (10.0, 11.0), "tensioner_stiffness": 7.5e7})
+    assert too_rough.smallest_tension(softest) == 0.0  # the first v2 hard level could

@@ -55,15 +55,13 @@ def test_suite_v2_has_the_four_scenarios_and_offshore_beside_v1():
 
 
 def test_offshore_is_every_scenario_at_once_on_each_split():
-    """Each offshore level and split is the union of the four scenarios' v2 settings there (the hard
-    level with heave's medium sea), less VIV's vibration cost (the composite charges the
-    displacement from rest: station keeping too)."""
+    """Each offshore level and split is the union of the four scenarios' v2 settings there, less
+    VIV's vibration cost (the composite charges the displacement from rest: station keeping too)."""
     for level in scenarios.LEVELS:
         for split in scenarios.SPLITS:
             union = {}
             for scenario in scenarios.SCENARIOS:
-                component_level = "medium" if (level, scenario) == ("hard", "heave") else level
-                union.update(scenarios.scenario_kwargs(scenario, component_level, split, 2))
+                union.update(scenarios.scenario_kwargs(scenario, level, split, 2))
             del union["displacement_reference"]  # VIV v2's vibration cost is not composed
             assert scenarios.scenario_kwargs("offshore", level, split, 2) == union
             config = TaskConfig(scenario="offshore", level=level, split=split, suite_version=2)
