@@ -74,9 +74,9 @@ def task_baselines(env_id: str) -> tuple[str, ...]:
 TAUS = np.linspace(-0.5, 1.5, 41)
 
 
-def suite_tasks() -> list[tuple[str, str, str]]:
-    """``(scenario, level, env id)`` of every suite task, in table order."""
-    return [(s, level, env_id) for s, levels in scenarios.suite().items() for level, env_id in levels.items()]
+def suite_tasks(version: int = 1) -> list[tuple[str, str, str]]:
+    """``(scenario, level, env id)`` of every task of the suite's ``version``, in table order."""
+    return [(s, level, env_id) for s, levels in scenarios.suite(version).items() for level, env_id in levels.items()]
 
 
 #: Each split's episodes file in ``results/suite/<task>/``: the test split's (every table), and
@@ -406,6 +406,7 @@ def build(tasks=None) -> dict:
         "methods": methods,
         "aggregates": aggregates,
         "headroom": headroom_entries(),
+        "offshore": offshore_family(),
         "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
         "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in hard_ids},
         "transfer": transfer(),
@@ -455,6 +456,7 @@ def markdown(data: dict) -> str:
         "",
     ]
     lines += _headroom_lines(data)
+    lines += _offshore_lines(data)
     lines += _head_to_head_lines(data)
     lines += _transfer_lines(data)
     lines += _nominal_lines(data)
@@ -626,6 +628,39 @@ def _headroom_lines(data: dict) -> list[str]:
     return [*lines, ""]
 
 
+def offshore_family() -> dict[str, dict[str, dict]]:
+    """``{level id: {method: cost summary}}``: every committed method on each level of the composite
+    offshore family (its test split; a trained family's runs are its seeds)."""
+    from agents.reporting import summarize
+
+    out = {}
+    for env_id in scenarios.suite(2)["offshore"].values():
+        if (OUT / env_id / EPISODE_FILES["test"]).is_file():
+            out[env_id] = {name: summarize(runs) for name, runs in method_runs(read_costs(env_id)).items()}
+    return out
+
+
+def _offshore_lines(data: dict) -> list[str]:
+    """The composite family's table: each method's mean cost (± 95% half-width) at each level."""
+    family = data.get("offshore", {})
+    if not family:
+        return []
+    levels = list(family)
+    methods = list(dict.fromkeys(m for level in levels for m in family[level]))
+    lines = [
+        "The composite offshore family (VIV, heave, the actuator and sensor faults at once; "
+        f"`python -m results.suite --only {' '.join(levels)}`): mean episode cost ± 95% half-width on the test "
+        "split, 20 held-out episodes per level.",
+        "",
+        "| method | " + " | ".join(f"`{level}`" for level in levels) + " |",
+        "|---|" + "---|" * len(levels),
+    ]
+    for m in methods:
+        cells = [_pm(family[level][m]) if m in family[level] else "-" for level in levels]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
 def _head_to_head_lines(data: dict) -> list[str]:
     rows = [(env_id, "any", h) for env_id, h in data["head_to_head"].items() if h]
     rows += [
@@ -710,8 +745,8 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     suite_ids = [env_id for *_, env_id in suite_tasks()]
     env_ids = [BASE_TASK, *suite_ids] if args.split == "test" else suite_ids
-    if args.split == "test":  # suite v2's hard tasks, where their episodes are not v1's
-        env_ids += [env_id for env_id in v2_hard_tasks() if episodes_task(env_id) == env_id]
+    if args.split == "test":  # suite v2's tasks, where their episodes are not v1's
+        env_ids += [env_id for *_, env_id in suite_tasks(2) if episodes_task(env_id) == env_id]
 
     def fail(message: str) -> None:  # one line, as the CLIs answer
         parser.exit(2, f"results.suite: error: {message}\n")
