@@ -49,6 +49,7 @@ import numpy as np
 
 BOUNDS_DIR = Path(__file__).resolve().parent / "bounds"
 PAGE = Path(__file__).resolve().parent / "bounds.md"
+FIGURE = Path(__file__).resolve().parent / "bounds.png"
 
 #: The best model-based design per ``(scenario, suite version)`` (results/suite.md; on the v2 VIV
 #: cost zero control, results/studies/mechanism.md): the warm start of the search, and the design
@@ -445,7 +446,8 @@ def write_page(out: Path = BOUNDS_DIR, page: Path = PAGE) -> str:
         "`(J_zero - J) / (J_zero - J_clair)` (0 = zero control, 1 = the bound), "
         "L-BFGS iterations / cost evaluations, and the optimisation's wall time on the project's shared "
         "2-core machine (one torch thread, niced, beside other work). The bound is a local search's result: "
-        "an upper estimate of the open-loop optimum, so the headroom is a lower estimate of what is left.\n\n"
+        "an upper estimate of the open-loop optimum, so the headroom is a lower estimate of what is left. "
+        "The search's convergence per task: [bounds.png](bounds.png).\n\n"
         "| task | seeds | `J_zero` | `J_design` | `J_full` | `J_clair` | headroom | solved | estimation / preview | "
         "design's score | iterations / evaluations | wall time |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n"
         + "\n".join(rows)
@@ -453,6 +455,34 @@ def write_page(out: Path = BOUNDS_DIR, page: Path = PAGE) -> str:
     )
     page.write_text(text)
     return text
+
+
+def plot_convergence(out: Path = BOUNDS_DIR, path: Path = FIGURE) -> None:
+    """``results/bounds.png``: per task, the search's best mean cost so far after each cost
+    evaluation relative to the design's (each episode's least cost found up to then, averaged; the
+    starts first, the chunks' restarts marked), so the convergence of every committed bound shows."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+    for k, summary_path in enumerate(sorted(out.glob("*.json"))):
+        state = _read_state(summary_path.with_suffix(".npz"))
+        if state is None or not len(state["history"]):
+            continue
+        best = np.minimum.accumulate(np.minimum(state["history"], state["design_cost"]), axis=0).mean(axis=1)
+        relative = best / state["design_cost"].mean()
+        ax.plot(np.arange(1, len(relative) + 1), relative, color=f"C{k % 10}", label=summary_path.stem)
+        ends = [e for e in state["chunk_ends"] if 0 < e <= len(relative)]
+        ax.plot(ends, relative[np.asarray(ends, dtype=int) - 1], "o", color=f"C{k % 10}", ms=3)
+    ax.set_xlabel("cost evaluations (dots: a chunk's end, L-BFGS restarted)")
+    ax.set_ylabel("best mean cost found / J_design")
+    ax.set_title("The clairvoyant bound's search (python -m results.bounds)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, format="png")
+    plt.close(fig)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -483,6 +513,7 @@ def main(argv: list[str] | None = None) -> None:
             f"optimisation in all, {time.perf_counter() - begin:.0f} s this run"
         )
     print(write_page())
+    plot_convergence()
 
 
 if __name__ == "__main__":
