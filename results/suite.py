@@ -569,7 +569,7 @@ def readme_headroom(data: dict) -> str:
     """The README's summary of suite v2's hard tasks: per task how much is left below its best
     design (the headroom and its estimation part), and how much of it the best learned method takes."""
     lines = [
-        "| v2 hard task | best design | left (of it, estimation) | best learned: share closed |",
+        "| v2 hard task | best design | left (estimation) | best learned: share closed |",
         "|---|---|---|---|",
     ]
     for env_id in v2_hard_tasks():
