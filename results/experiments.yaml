@@ -410,9 +410,9 @@ suite:
     train: {trainer: suite_scratch_ppo, options: --privileged-critic}
     curves: validation
   suite_ppo_lstm_scratch:
-    label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps (sensor faults' seeds 1 and 2 not trained yet)
+    label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: current
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
     curves: validation
