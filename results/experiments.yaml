@@ -360,6 +360,7 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
       RiserHeaveHard-v1: [0, 1, 2]
+      RiserOffshoreHard-v2: [0]
     status: current
     train: {trainer: suite_scratch_ppo}
     curves: validation
@@ -412,7 +413,7 @@ suite:
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0]}
     status: current
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
     curves: validation
