@@ -215,6 +215,15 @@ def evaluate_task(env_id: str, policies, episodes: int = protocol.TEST_EPISODES,
     return path
 
 
+def trained_on(model_dir: str) -> str | None:
+    """The task a model directory was trained on (its ``config.json`` or ``apg.json``), or ``None``."""
+    for name in ("config.json", "apg.json"):
+        path = Path(model_dir) / name
+        if path.is_file():
+            return json.loads(path.read_text()).get("env")
+    return None
+
+
 def policy_label(name: str) -> str:
     """A policy's name in the suite's tables: a baseline's name, or a model directory's name
     (``results/models/<env>_<family>_s<seed>``) without its env: ``<family>_s<seed>``."""
@@ -758,6 +767,11 @@ def main(argv=None) -> None:
     unknown = [p for p in args.policies or [] if p not in BASELINE_NAMES and not Path(p).is_dir()]
     if unknown:
         fail(f"--policies: {unknown} are neither baselines ({', '.join(BASELINE_NAMES)}) nor model directories")
+    for env_id in args.only or []:  # a model scores on the task it was trained on (its label has no env)
+        other = {p: trained_on(p) for p in args.policies or [] if p not in BASELINE_NAMES}
+        other = {p: env for p, env in other.items() if env not in (None, env_id)}
+        if other:
+            fail(f"--policies: {sorted(other)} were trained on {sorted(set(other.values()))}, not on --only {env_id}")
     if not args.no_evaluate:
         default = env_ids if args.split == "test" else hard_tasks()
         for env_id in args.only or default:

@@ -207,6 +207,11 @@ def test_a_sweep_evaluates_the_split_evaluate_py_does_and_selects_on_the_trainin
         ("results.paired", ["RiserVIVEasy-v1", "lqg", "pd", "--split", "train"], "no committed episodes on the train"),
         ("results.suite", ["--no-evaluate", "--only", "RiserBogus-v1"], "--only: not suite tasks"),
         ("results.suite", ["--no-evaluate", "--policies", "nosuch"], "--policies: ['nosuch'] are neither"),
+        (
+            "results.suite",
+            ["--only", "RiserHeaveHard-v2", "--policies", "results/models/RiserVIVHard-v1_suite_ppo_scratch_s0"],
+            "were trained on ['RiserVIVHard-v1'], not on --only RiserHeaveHard-v2",
+        ),
         ("results.reproduce", ["--train", "nosuch"], "--train must be one of ppo_scratch"),
     ],
 )
