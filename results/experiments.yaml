@@ -360,7 +360,9 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
       RiserHeaveHard-v1: [0, 1, 2]
-      RiserOffshoreHard-v2: [0]
+      RiserOffshoreHard-v2: [0, 1]
+      RiserVIVHard-v2: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1, 2]
     status: current
     train: {trainer: suite_scratch_ppo}
     curves: validation
@@ -392,7 +394,11 @@ suite:
   suite_ppo_scratch_8m:
     label: PPO from scratch as suite_ppo_scratch, 8M env steps
     method: PPO from scratch
-    envs: {RiserHeaveHard-v1: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2], RiserVIVHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
+    envs:
+      RiserHeaveHard-v1: [0, 1, 2]
+      RiserActuatorHard-v1: [0, 1, 2]
+      RiserVIVHard-v1: [0, 1, 2]
+      RiserSensorFaultsHard-v1: [0, 1, 2]
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 800000}
     curves: validation
@@ -406,7 +412,7 @@ suite:
   suite_ppo_scratch_privileged:
     label: PPO from scratch as suite_ppo_scratch with a privileged critic (it sees the simulator's true state in training; the actor the sensors), 1M env steps
     method: PPO from scratch, privileged critic
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0]}
     status: current
     train: {trainer: suite_scratch_ppo, options: --privileged-critic}
     curves: validation
