@@ -10,6 +10,7 @@ import copy
 import json
 import pickle
 import random
+import time
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,25 @@ from agents.config import OFF_POLICY
 from agents.evaluation import run_episodes
 from agents.factory import POLICY_NAMES, evaluation_stack, make_vec_env
 
-__all__ = ["RunCallback", "actor_parameters", "atomic_model_save", "frozen", "random_state", "set_random_state"]
+__all__ = [
+    "WALL_CLOCK",
+    "RunCallback",
+    "actor_parameters",
+    "atomic_model_save",
+    "frozen",
+    "random_state",
+    "seeded",
+    "set_random_state",
+]
+
+WALL_CLOCK = "wall_s"
+"""The key of an evaluation's training seconds so far in ``evaluations.json``: machine time, not
+a result of the run's seed (a resumed run's history equals the uninterrupted one's without it)."""
+
+
+def seeded(history: list[dict]) -> list[dict]:
+    """An evaluation history without its wall-clock field: what the run's seed determines."""
+    return [{k: v for k, v in entry.items() if k != WALL_CLOCK} for entry in history]
 
 
 def actor_parameters(model) -> list:
@@ -96,6 +115,11 @@ class RunCallback(BaseCallback):
     starts from (kept from just after the update, before SB3 resamples gSDE's noise), so a run
     resumed from one repeats the uninterrupted run exactly.
 
+    Each evaluation records ``wall_s``, the seconds of training (evaluations included) up to it,
+    summed over the sessions of a resumed run; a resumed session counts on from its checkpoint's
+    last evaluation. It is the one field in which a resumed run differs from the uninterrupted
+    one (:data:`WALL_CLOCK`).
+
     Args:
         config: the run's :class:`agents.run.RunConfig`.
         run_dir: the run directory.
@@ -112,8 +136,11 @@ class RunCallback(BaseCallback):
         self.stopped = False
         self.last_checkpoint: int | None = None
         self.rng_snapshot: dict | None = None
+        self.wall_before = float(self.history[-1].get(WALL_CLOCK, 0.0)) if self.history else 0.0
+        self.session_start = time.perf_counter()
 
     def _on_training_start(self) -> None:
+        self.session_start = time.perf_counter()
         done = self.num_timesteps
         self.next_eval = (done // self.config.eval_freq + 1) * self.config.eval_freq
         self.next_checkpoint = (done // self.config.checkpoint_freq + 1) * self.config.checkpoint_freq
@@ -181,6 +208,7 @@ class RunCallback(BaseCallback):
                 "score": score,
                 "adaptive_score": self.baseline_score,
                 "relative": relative,
+                WALL_CLOCK: self.wall_before + time.perf_counter() - self.session_start,
             }
         )
         if score < self.best:

@@ -800,11 +800,14 @@ def default_policies(env_id: str) -> list[str]:
     return [*task_baselines(env_id), *(str(d.relative_to(ROOT)) for d in models)]
 
 
-def _curve(d: Path, kind: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(env steps, episode cost)`` of one run: its periodic validation (``evaluations.json``,
-    validation seeds of the training split), or for APG (``curves: apg``) its training episodes'
-    cost (``curve.json``: the cost per step of each window, times the episode's 1000 periods,
-    averaged over an episode's windows; the crash charges are not in it)."""
+def _curve(d: Path, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """``(env steps, episode cost, training hours)`` of one run: its periodic validation
+    (``evaluations.json``, validation seeds of the training split; the hours from each
+    evaluation's ``wall_s``, ``None`` for a run trained before evaluations recorded it), or for
+    APG (``curves: apg``) its training episodes' cost (``curve.json``: the cost per step of each
+    window, times the episode's 1000 periods, averaged over an episode's windows; the crash
+    charges are not in it; no hours)."""
+    from agents.callbacks import WALL_CLOCK
     from agents.run import RunConfig
 
     if kind == "apg":
@@ -813,15 +816,18 @@ def _curve(d: Path, kind: str) -> tuple[np.ndarray, np.ndarray]:
         cost = np.array([c["window_cost_per_step"] for c in json.loads((d / "curve.json").read_text())])
         episodes = cost[: len(cost) // per_episode * per_episode].reshape(-1, per_episode).mean(axis=1) * 1000
         steps = np.arange(1, len(episodes) + 1) * per_episode * config["window"] * config["batch"]
-        return steps, episodes
+        return steps, episodes, None
     record = json.loads((d / "evaluations.json").read_text())
     scale = RunConfig.load(d).action_repeat  # a run counts decisions; a decision holds this many steps
-    return np.array([r["timesteps"] for r in record]) * scale, np.array([r["score"] for r in record])
+    hours = np.array([r[WALL_CLOCK] for r in record]) / 3600 if all(WALL_CLOCK in r for r in record) else None
+    return np.array([r["timesteps"] for r in record]) * scale, np.array([r["score"] for r in record]), hours
 
 
 def plot_curves(path: Path) -> None:
-    """The learning curves of the suite's trained families, one panel per task: the validation
-    cost of the SB3 runs, the training episodes' cost of APG (dashed; :func:`_curve`)."""
+    """The learning curves of the suite's trained families, one column per task: the validation
+    cost of the SB3 runs, the training episodes' cost of APG (dashed; :func:`_curve`), against
+    env steps (top row) and against training hours on the machine that trained them (bottom
+    row: the runs that record their wall clock)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -833,24 +839,28 @@ def plot_curves(path: Path) -> None:
     tasks = sorted({env for family in families.values() for env in family.envs})
     if not tasks:
         return
-    fig, axes = plt.subplots(1, len(tasks), figsize=(5 * len(tasks), 3.6), dpi=100, squeeze=False)
-    for ax, env_id in zip(axes[0], tasks, strict=True):
+    fig, axes = plt.subplots(2, len(tasks), figsize=(5 * len(tasks), 7.2), dpi=100, squeeze=False)
+    for column, env_id in enumerate(tasks):
+        by_steps, by_hours = axes[0][column], axes[1][column]
         for k, family in enumerate(families.values()):
-            for d in family.model_dirs(env_id) if env_id in family.envs else []:
-                steps, cost = _curve(d, family.curves)
-                ax.plot(
-                    steps,
-                    cost,
-                    color=f"C{k}",
-                    lw=1,
-                    ls="--" if family.curves == "apg" else "-",
-                    label=family.method if d == family.model_dirs(env_id)[0] else None,
-                )
-        ax.set_title(f"{env_id} (training split)")
-        ax.set_xlabel("env steps")
-        ax.set_ylabel("episode cost (lower is better)")
-        ax.set_yscale("log")
-        ax.legend(fontsize=8)
+            dirs = family.model_dirs(env_id) if env_id in family.envs else []
+            for d in dirs:
+                steps, cost, hours = _curve(d, family.curves)
+                style = dict(color=f"C{k}", lw=1, ls="--" if family.curves == "apg" else "-")
+                label = family.method if d == dirs[0] else None
+                by_steps.plot(steps, cost, label=label, **style)
+                if hours is not None:
+                    by_hours.plot(hours, cost, label=label, **style)
+        by_steps.set_title(f"{env_id} (training split)")
+        by_steps.set_xlabel("env steps")
+        by_hours.set_xlabel("training hours (the 2-core machine that trained it)")
+        for ax in (by_steps, by_hours):
+            ax.set_ylabel("episode cost (lower is better)")
+            ax.set_yscale("log")
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=8)
+            else:
+                ax.text(0.5, 0.5, "no run records its wall clock", ha="center", va="center", transform=ax.transAxes)
     fig.tight_layout()
     fig.savefig(path, format="png")
     plt.close(fig)

@@ -20,6 +20,7 @@ import pytest
 import torch
 
 from agents import checkpoints
+from agents.callbacks import WALL_CLOCK, seeded
 from agents.checkpoints import RunLocked, newest_complete, run_lock, verify, write_checkpoint
 from agents.cli import evaluate, train
 from tests.limits import HANG_GUARD_S
@@ -141,7 +142,9 @@ def test_a_run_killed_again_and_again_ends_with_the_uninterrupted_model(uninterr
     # the same run as the uninterrupted one, to the last bit
     assert _equal(_parameters(out), _parameters(uninterrupted))
     evaluations = json.loads((out / "evaluations.json").read_text())
-    assert evaluations == json.loads((uninterrupted / "evaluations.json").read_text())
+    assert seeded(evaluations) == seeded(json.loads((uninterrupted / "evaluations.json").read_text()))
+    wall = [e[WALL_CLOCK] for e in evaluations]  # training seconds, summed over the five sessions
+    assert 0 < wall[0] and all(a < b for a, b in zip(wall, wall[1:], strict=False)), wall
     assert [e["timesteps"] for e in evaluations] == [1536, 3072, 4608, 6144]  # on the grid, none twice
     assert json.loads((out / "summary.json").read_text())["timesteps"] == 6144  # the budget, exactly
     assert not (out / checkpoints.LOCK).exists()

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 import sbx  # the extra is installed: CI fails here without it
 
+from agents.callbacks import seeded
 from agents.checkpoints import find_checkpoints
 from agents.cli import evaluate, train
 from agents.config import SBX_ALGORITHMS
@@ -98,7 +99,7 @@ def test_a_run_resumed_from_its_checkpoint_ends_as_the_uninterrupted_one_and_eva
     assert len(learnt) == len(expected) > 6
     assert all(np.array_equal(a, b) for a, b in zip(learnt, expected, strict=True))  # to the bit
     evaluations = json.loads((out / "evaluations.json").read_text())
-    assert json.loads((killed / "evaluations.json").read_text()) == evaluations
+    assert seeded(json.loads((killed / "evaluations.json").read_text())) == seeded(evaluations)
 
     # evaluate.py loads the run's model and its stack, and scores it as the run's last evaluation did
     evaluate.main(

@@ -169,3 +169,21 @@ def test_paired_comparison_of_two_policies_on_the_same_episodes():
     assert r["first_better"] == int(np.sum(np.array([costs["zero"][e] - costs["lqg"][e] for e in costs["lqg"]]) > 0))
     with pytest.raises(ValueError, match="'nobody' is not scored"):
         paired(suite.BASE_TASK, "nobody", "lqg")
+
+
+def test_a_learning_curve_counts_env_steps_and_training_hours_where_the_run_records_them(tmp_path):
+    import shutil
+
+    from agents.callbacks import WALL_CLOCK
+
+    committed = suite.ROOT / "results" / "models" / "RiserHeaveHard-v2_suite_ppo_scratch_s0"
+    shutil.copy(committed / "config.json", tmp_path / "config.json")
+    repeat = json.loads((committed / "config.json").read_text())["action_repeat"]
+    record = [{"timesteps": 10, "score": 3.0, WALL_CLOCK: 360.0}, {"timesteps": 20, "score": 2.0, WALL_CLOCK: 720.0}]
+    (tmp_path / "evaluations.json").write_text(json.dumps(record))
+    steps, cost, hours = suite._curve(tmp_path, "validation")
+    assert steps.tolist() == [10 * repeat, 20 * repeat] and cost.tolist() == [3.0, 2.0]
+    assert hours.tolist() == [0.1, 0.2]
+    del record[0][WALL_CLOCK]  # a run from before evaluations recorded their wall clock
+    (tmp_path / "evaluations.json").write_text(json.dumps(record))
+    assert suite._curve(tmp_path, "validation")[2] is None
