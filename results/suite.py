@@ -415,6 +415,7 @@ def build(tasks=None) -> dict:
         "methods": methods,
         "aggregates": aggregates,
         "headroom": headroom_entries(),
+        "v2_hard": cost_table(v2_hard_tasks()),
         "offshore": offshore_family(),
         "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
         "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in hard_ids},
@@ -465,6 +466,7 @@ def markdown(data: dict) -> str:
         "",
     ]
     lines += _headroom_lines(data)
+    lines += _v2_lines(data)
     lines += _offshore_lines(data)
     lines += _head_to_head_lines(data)
     lines += _transfer_lines(data)
@@ -637,37 +639,57 @@ def _headroom_lines(data: dict) -> list[str]:
     return [*lines, ""]
 
 
-def offshore_family() -> dict[str, dict[str, dict]]:
-    """``{level id: {method: cost summary}}``: every committed method on each level of the composite
-    offshore family (its test split; a trained family's runs are its seeds)."""
+def cost_table(env_ids) -> dict[str, dict[str, dict]]:
+    """``{task: {method: cost summary}}``: every committed method on each of ``env_ids`` that has
+    committed test episodes (its own or, for a v2 task with v1's settings, v1's:
+    :func:`episodes_task`); a trained family's runs are its seeds, a baseline's its episodes."""
     from agents.reporting import summarize
 
     out = {}
-    for env_id in scenarios.suite(2)["offshore"].values():
-        if (OUT / env_id / EPISODE_FILES["test"]).is_file():
+    for env_id in env_ids:
+        if (OUT / episodes_task(env_id) / EPISODE_FILES["test"]).is_file():
             out[env_id] = {name: summarize(runs) for name, runs in method_runs(read_costs(env_id)).items()}
     return out
 
 
+def offshore_family() -> dict[str, dict[str, dict]]:
+    """Every committed method on each level of the composite offshore family (:func:`cost_table`)."""
+    return cost_table(scenarios.suite(2)["offshore"].values())
+
+
+def _cost_lines(table: dict[str, dict[str, dict]], caption: str) -> list[str]:
+    """A cost table (:func:`cost_table`) as markdown: each method's mean cost (± 95% half-width)
+    on each task, in the order the methods first appear."""
+    if not table:
+        return []
+    tasks = list(table)
+    methods = list(dict.fromkeys(m for task in tasks for m in table[task]))
+    lines = [caption, "", "| method | " + " | ".join(f"`{t}`" for t in tasks) + " |", "|---|" + "---|" * len(tasks)]
+    for m in methods:
+        cells = [_pm(table[t][m]) if m in table[t] else "-" for t in tasks]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    return [*lines, ""]
+
+
+def _v2_lines(data: dict) -> list[str]:
+    """Suite v2's hard tasks: every method's test cost (the 20 held-out episodes)."""
+    return _cost_lines(
+        data.get("v2_hard", {}),
+        "Suite v2's hard tasks: mean episode cost ± 95% half-width on the test split, 20 held-out episodes "
+        "(a trained method: over its training seeds); actuator and sensor faults v2 are v1's tasks and "
+        "episodes. Scored by `python -m results.suite --only <task>` (one task a call).",
+    )
+
+
 def _offshore_lines(data: dict) -> list[str]:
     """The composite family's table: each method's mean cost (± 95% half-width) at each level."""
-    family = data.get("offshore", {})
-    if not family:
-        return []
-    levels = list(family)
-    methods = list(dict.fromkeys(m for level in levels for m in family[level]))
-    lines = [
+    levels = list(data.get("offshore", {}))
+    return _cost_lines(
+        data.get("offshore", {}),
         "The composite offshore family (VIV, heave, the actuator and sensor faults at once; "
         f"`python -m results.suite --only {' '.join(levels)}`): mean episode cost ± 95% half-width on the test "
         "split, 20 held-out episodes per level.",
-        "",
-        "| method | " + " | ".join(f"`{level}`" for level in levels) + " |",
-        "|---|" + "---|" * len(levels),
-    ]
-    for m in methods:
-        cells = [_pm(family[level][m]) if m in family[level] else "-" for level in levels]
-        lines.append(f"| {m} | " + " | ".join(cells) + " |")
-    return [*lines, ""]
+    )
 
 
 def _head_to_head_lines(data: dict) -> list[str]:

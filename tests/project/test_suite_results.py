@@ -85,7 +85,8 @@ def test_every_suite_model_in_the_manifest_is_scored(data):
             costs = suite.read_costs(env_id)
             for seed in seeds:
                 assert f"{name}_s{seed}" in costs, (env_id, name, seed)
-            assert name in data["tasks"][env_id]["methods"]
+            table = data["tasks"][env_id]["methods"] if env_id in data["tasks"] else data["v2_hard"][env_id]
+            assert name in table, (env_id, name)
 
 
 def test_head_to_head_interval_separates_a_clear_winner_and_not_a_tie(tmp_path, monkeypatch):
