@@ -360,7 +360,7 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
       RiserHeaveHard-v1: [0, 1, 2]
-      RiserOffshoreHard-v2: [0, 1]
+      RiserOffshoreHard-v2: [0, 1, 2]
       RiserVIVHard-v2: [0, 1, 2]
       RiserHeaveHard-v2: [0, 1, 2]
     status: current
@@ -381,6 +381,7 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
       RiserHeaveHard-v1: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1, 2]
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 400000}
     curves: validation
@@ -412,14 +413,14 @@ suite:
   suite_ppo_scratch_privileged:
     label: PPO from scratch as suite_ppo_scratch with a privileged critic (it sees the simulator's true state in training; the actor the sensors), 1M env steps
     method: PPO from scratch, privileged critic
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: current
     train: {trainer: suite_scratch_ppo, options: --privileged-critic}
     curves: validation
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1]}
     status: current
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
     curves: validation
