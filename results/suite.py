@@ -161,6 +161,10 @@ def headroom_entries() -> dict[str, dict | None]:
                 entry["methods"][name] = {
                     "cost": cost,
                     "score": score,
+                    # each run's bound-normalised score (a baseline's episodes, a family's seeds)
+                    "run_scores": None
+                    if score is None
+                    else protocol.bound_normalized_score(runs, h["zero"], h["clairvoyant"]).tolist(),
                     "closed": (h["design"] - cost) / span if span > 0 else None,
                     "learned": name not in BASELINE_NAMES,
                 }
@@ -414,7 +418,9 @@ def build(tasks=None) -> dict:
         "tasks": per_task,
         "methods": methods,
         "aggregates": aggregates,
-        "headroom": headroom_entries(),
+        "headroom": (headroom := headroom_entries()),
+        "bound_aggregates": bound_aggregates(headroom),
+        "bound_aggregates_unsolved": bound_aggregates(headroom, unsolved_only=True),
         "v2_hard": cost_table(v2_hard_tasks()),
         "offshore": offshore_family(),
         "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
@@ -466,6 +472,7 @@ def markdown(data: dict) -> str:
         "",
     ]
     lines += _headroom_lines(data)
+    lines += _bound_aggregate_lines(data)
     lines += _v2_lines(data)
     lines += _offshore_lines(data)
     lines += _head_to_head_lines(data)
@@ -569,6 +576,83 @@ def _percent(entry: dict) -> str:
     """The headroom in per cent, with its paired 95 % half-width where there are episodes to give one."""
     half = entry["headroom_ci95"]
     return f"{100 * entry['headroom']:.1f} %" + ("" if not math.isfinite(half) else f" ± {100 * half:.1f}")
+
+
+#: The row of :func:`bound_aggregates` that scores each task's own best design.
+BEST_DESIGN = "best design (each task's)"
+
+
+def bound_aggregates(headroom: dict[str, dict | None], unsolved_only: bool = False) -> dict:
+    """The IQM and mean over suite v2's hard tasks (with ``unsolved_only``, those whose best design
+    is not within :data:`results.bounds.SOLVED_HEADROOM` of the bound) of the bound-normalised score
+    ``(J_zero - J) / (J_zero - J_clair)`` on each bound's episodes, with rliable's stratified-bootstrap
+    95 % intervals, for every method scored on all of them with as many runs on each (a baseline's
+    episodes, a family's seeds), and for each task's own best design as one row (:data:`BEST_DESIGN`):
+    ``{"tasks": [...], "methods": {name: {"iqm": [point, low, high],
+    "mean": [...]}}}``. Unlike the v1 score, whose scale is nominal LQG's distance to zero control,
+    the bound never lies on the wrong side of zero control, so no task's scale is degenerate."""
+    from rliable import metrics
+
+    from agents.reporting import bootstrap_intervals
+
+    tasks = [
+        t
+        for t in v2_hard_tasks()
+        if headroom.get(t) and headroom[t].get("methods") and not (unsolved_only and headroom[t]["solved"])
+    ]
+    names = [
+        name
+        for name in (headroom[tasks[0]]["methods"] if tasks else {})
+        if all(headroom[t]["methods"].get(name, {}).get("run_scores") is not None for t in tasks)
+        and len({len(headroom[t]["methods"][name]["run_scores"]) for t in tasks}) == 1
+    ]
+    if not names:
+        return {"tasks": tasks, "methods": {}}
+    scores = {name: np.array([headroom[t]["methods"][name]["run_scores"] for t in tasks]).T for name in names}
+    designs = [headroom[t]["methods"].get(headroom[t]["design"], {}).get("run_scores") for t in tasks]
+    if all(d is not None for d in designs) and len({len(d) for d in designs}) == 1:
+        scores[BEST_DESIGN] = np.array(designs).T  # each task's own best design (its bound's `design`)
+    points, bounds = bootstrap_intervals(
+        scores, lambda x: np.array([metrics.aggregate_iqm(x), metrics.aggregate_mean(x)])
+    )
+    return {
+        "tasks": tasks,
+        "methods": {
+            name: {
+                "iqm": [float(points[name][0]), float(bounds[name][0, 0]), float(bounds[name][1, 0])],
+                "mean": [float(points[name][1]), float(bounds[name][0, 1]), float(bounds[name][1, 1])],
+            }
+            for name in sorted(scores, key=lambda n: -points[n][0])
+        },
+    }
+
+
+def _bound_aggregate_lines(data: dict) -> list[str]:
+    """The bound-normalised aggregates (:func:`bound_aggregates`): over every v2 hard task, and over
+    the unsolved ones."""
+    every, unsolved = data.get("bound_aggregates", {}), data.get("bound_aggregates_unsolved", {})
+    if not every.get("methods"):
+        return []
+
+    def cell(agg, name, key):
+        m = agg.get("methods", {}).get(name)
+        return "-" if m is None else f"{m[key][0]:.2f} [{m[key][1]:.2f}, {m[key][2]:.2f}]"
+
+    lines = [
+        "The bound-normalised score `(J_zero - J) / (J_zero - J_clair)` (0 = zero control, 1 = the clairvoyant "
+        "bound) aggregated over suite v2's hard tasks on each bound's test episodes: IQM and mean with 95% "
+        "stratified-bootstrap intervals (rliable), for every method scored on all of them; over all five, and "
+        "over the unsolved ones (" + ", ".join(f"`{t}`" for t in unsolved.get("tasks", [])) + "). VIV v2's "
+        "span `J_zero - J_clair` is 2 % of `J_zero` (zero control is its best design), so every feedback law's "
+        "score there is far below 0 and weighs on the mean over all five.",
+        "",
+        "| method | IQM, all v2 hard | mean, all v2 hard | IQM, unsolved | mean, unsolved |",
+        "|---|---|---|---|---|",
+    ]
+    for name in every["methods"]:
+        cells = [cell(every, name, "iqm"), cell(every, name, "mean"), cell(unsolved, name, "iqm")]
+        lines.append(f"| {name} | " + " | ".join([*cells, cell(unsolved, name, "mean")]) + " |")
+    return [*lines, ""]
 
 
 def _best_learned(entry: dict) -> str | None:

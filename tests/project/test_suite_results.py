@@ -188,3 +188,25 @@ def test_a_learning_curve_counts_env_steps_and_training_hours_where_the_run_reco
     del record[0][WALL_CLOCK]  # a run from before evaluations recorded their wall clock
     (tmp_path / "evaluations.json").write_text(json.dumps(record))
     assert suite._curve(tmp_path, "validation")[2] is None
+
+
+def test_the_bound_normalised_aggregates_are_rliables_over_the_v2_hard_tasks(data):
+    from rliable import metrics
+
+    every, unsolved = data["bound_aggregates"], data["bound_aggregates_unsolved"]
+    assert every["tasks"] == [t for t in suite.v2_hard_tasks() if data["headroom"].get(t)]
+    assert unsolved["tasks"] == [t for t in every["tasks"] if not data["headroom"][t]["solved"]]
+    assert 0 < len(unsolved["tasks"]) < len(every["tasks"])
+    for agg in (every, unsolved):
+        for name, m in agg["methods"].items():
+            entries = [data["headroom"][t] for t in agg["tasks"]]
+            runs = [e["methods"][e["design"] if name == suite.BEST_DESIGN else name]["run_scores"] for e in entries]
+            matrix = np.array(runs).T  # (runs, tasks)
+            assert m["iqm"][0] == pytest.approx(metrics.aggregate_iqm(matrix), rel=1e-12)
+            assert m["mean"][0] == pytest.approx(matrix.mean(), rel=1e-12)
+            assert m["iqm"][1] <= m["iqm"][0] + 1e-9 and m["iqm"][0] <= m["iqm"][2] + 1e-9
+    # each run's score is the task's references applied to its cost: zero control's runs average 0
+    # (to the rounding of the committed episode costs)
+    for t in every["tasks"]:
+        assert np.mean(data["headroom"][t]["methods"]["zero"]["run_scores"]) == pytest.approx(0.0, abs=1e-4)
+    assert suite.BEST_DESIGN in every["methods"] and "zero" in every["methods"]
