@@ -930,8 +930,8 @@ def _curve(d: Path, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | Non
 
 
 def plot_curves(path: Path) -> None:
-    """The learning curves of the suite's trained families, one column per task: the validation
-    cost of the SB3 runs, the training episodes' cost of APG (dashed; :func:`_curve`), against
+    """The learning curves of the suite's trained families (labelled by family), one column per
+    task: the validation cost of the SB3 runs, the training episodes' cost of APG (dashed; :func:`_curve`), against
     env steps (top row) and against training hours on the machine that trained them (bottom
     row: the runs that record their wall clock)."""
     import matplotlib
@@ -948,23 +948,23 @@ def plot_curves(path: Path) -> None:
     fig, axes = plt.subplots(2, len(tasks), figsize=(5 * len(tasks), 7.2), dpi=100, squeeze=False)
     for column, env_id in enumerate(tasks):
         by_steps, by_hours = axes[0][column], axes[1][column]
-        for k, family in enumerate(families.values()):
-            dirs = family.model_dirs(env_id) if env_id in family.envs else []
-            for d in dirs:
+        for k, (name, family) in enumerate(families.items()):
+            labelled = set()  # the axes this family's legend entry is on
+            for d in family.model_dirs(env_id) if env_id in family.envs else []:
                 steps, cost, hours = _curve(d, family.curves)
-                style = dict(color=f"C{k}", lw=1, ls="--" if family.curves == "apg" else "-")
-                label = family.method if d == dirs[0] else None
-                by_steps.plot(steps, cost, label=label, **style)
-                if hours is not None:
-                    by_hours.plot(hours, cost, label=label, **style)
+                style = dict(color=f"C{k % 10}", lw=1, ls="--" if family.curves == "apg" else "-")
+                for ax, x in ((by_steps, steps), (by_hours, hours)):
+                    if x is not None:
+                        ax.plot(x, cost, label=None if ax in labelled else name, **style)
+                        labelled.add(ax)
         by_steps.set_title(f"{env_id} (training split)")
         by_steps.set_xlabel("env steps")
         by_hours.set_xlabel("training hours (the 2-core machine that trained it)")
         for ax in (by_steps, by_hours):
             ax.set_ylabel("episode cost (lower is better)")
             ax.set_yscale("log")
-            if ax.get_legend_handles_labels()[0]:
-                ax.legend(fontsize=8)
+            if ax.lines:
+                ax.legend(fontsize=7)
             else:
                 ax.text(0.5, 0.5, "no run records its wall clock", ha="center", va="center", transform=ax.transAxes)
     fig.tight_layout()
