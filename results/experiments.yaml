@@ -400,6 +400,7 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserVIVHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1]
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 800000}
     curves: validation
@@ -417,10 +418,17 @@ suite:
     status: current
     train: {trainer: suite_scratch_ppo, options: --privileged-critic}
     curves: validation
+  suite_ppo_scratch_privileged_4m:
+    label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 4M env steps
+    method: PPO from scratch, privileged critic
+    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, timesteps: 400000, options: --privileged-critic}
+    curves: validation
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: current
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
     curves: validation
