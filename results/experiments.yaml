@@ -400,7 +400,7 @@ suite:
       RiserActuatorHard-v1: [0, 1, 2]
       RiserVIVHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
-      RiserHeaveHard-v2: [0, 1]
+      RiserHeaveHard-v2: [0, 1, 2]
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 800000}
     curves: validation
