@@ -425,12 +425,26 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 400000, options: --privileged-critic}
     curves: validation
+  suite_ppo_scratch_privileged_8m:
+    label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 8M env steps
+    method: PPO from scratch, privileged critic
+    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, timesteps: 800000, options: --privileged-critic}
+    curves: validation
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
     envs: {RiserActuatorHard-v1: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: current
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm}
+    curves: validation
+  suite_ppo_lstm_scratch_2m:
+    label: recurrent PPO from scratch as suite_ppo_lstm_scratch, 2M env steps
+    method: recurrent PPO from scratch
+    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 200000}
     curves: validation
   suite_sac_scratch:
     label: SAC from scratch (the random task's recipe, 1 s decisions, force bounded to 15 % of the limits), 1M env steps
