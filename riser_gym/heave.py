@@ -302,8 +302,9 @@ def _v2_heave(height: list[float], period: list[float], stiffness: float = 5.0e7
 #: k_t a / T0`` (``a = sqrt(2) Hs / 4``) is 0.18-0.40, so the mode's Mathieu growth rate ``delta
 #: omega_1 / 4`` (0.008-0.017 1/s) is at (easy) or above (medium, hard) its damping ``d_a / 2 M``
 #: (0.008 1/s): the uncontrolled riser is parametrically unstable (tests/envs/test_heave_v2.py
-#: measures the growth against the chart). No draw of any level can slacken the riser (:meth:`HeaveTension.smallest_tension` on the
-#: random task's softest plant, 0.8 ``T0``, is positive; tested): a slack riser has no transverse
+#: measures the growth against the chart). No draw of any level can slacken the riser
+#: (:meth:`HeaveTension.smallest_tension` on the random task's softest plant, 0.8 ``T0``, is
+#: positive; tested): a slack riser has no transverse
 #: stiffness but its bending, and the current and the vessel bow it past the displacement limit
 #: under every policy, a failure of the tensioner rather than a control task (at the first v2 hard
 #: level, 7.5e7 N/m and 10-11 m seas, 11 of 20 test episodes slackened and every policy crashed on
