@@ -220,12 +220,14 @@ def evaluate_task(env_id: str, policies, episodes: int = protocol.TEST_EPISODES,
 
 
 def trained_on(model_dir: str) -> str | None:
-    """The task a model directory was trained on (its ``config.json`` or ``apg.json``), or ``None``."""
-    for name in ("config.json", "apg.json"):
-        path = Path(model_dir) / name
-        if path.is_file():
-            return json.loads(path.read_text()).get("env")
-    return None
+    """The task a model directory was trained on (its checked ``config.json``, or an APG policy's
+    ``apg.json``), or ``None`` for a directory that is neither."""
+    from agents import rundir
+
+    if (Path(model_dir) / rundir.CONFIG).is_file():
+        return rundir.read_run_config(model_dir)["env"]
+    apg = Path(model_dir) / "apg.json"
+    return json.loads(apg.read_text()).get("env") if apg.is_file() else None
 
 
 def policy_label(name: str) -> str:
@@ -873,9 +875,9 @@ def main(argv=None) -> None:
     unknown = [p for p in args.policies or [] if p not in BASELINE_NAMES and not Path(p).is_dir()]
     if unknown:
         fail(f"--policies: {unknown} are neither baselines ({', '.join(BASELINE_NAMES)}) nor model directories")
+    trained = {p: trained_on(p) for p in args.policies or [] if p not in BASELINE_NAMES}
     for env_id in args.only or []:  # a model scores on the task it was trained on (its label has no env)
-        other = {p: trained_on(p) for p in args.policies or [] if p not in BASELINE_NAMES}
-        other = {p: env for p, env in other.items() if env not in (None, env_id)}
+        other = {p: env for p, env in trained.items() if env not in (None, env_id)}
         if other:
             fail(f"--policies: {sorted(other)} were trained on {sorted(set(other.values()))}, not on --only {env_id}")
     if not args.no_evaluate:
