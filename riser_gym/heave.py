@@ -304,11 +304,11 @@ def _v2_heave(height: list[float], period: list[float], stiffness: float = 5.0e7
 #: (0.008 1/s): the uncontrolled riser is parametrically unstable (tests/envs/test_heave_v2.py
 #: measures the growth against the chart). No draw of any level can slacken the riser
 #: (:meth:`HeaveTension.smallest_tension` on the random task's softest plant, 0.8 ``T0``, is
-#: positive; tested): a slack riser has no transverse
-#: stiffness but its bending, and the current and the vessel bow it past the displacement limit
-#: under every policy, a failure of the tensioner rather than a control task (at the first v2 hard
-#: level, 7.5e7 N/m and 10-11 m seas, 11 of 20 test episodes slackened and every policy crashed on
-#: 7; results/studies/mechanism.md). The splits differ in the sea's height; the levels in it.
+#: positive; tested): a slack riser has no transverse stiffness but its bending, and the current
+#: and the vessel bow it past the displacement limit under every policy, a failure of the
+#: tensioner rather than a control task (at the first v2 hard level, 7.5e7 N/m and 10-11 m seas,
+#: 11 of 20 test episodes slackened and every policy crashed on 7; results/studies/mechanism.md).
+#: The splits differ in the sea's height; the levels in it.
 LEVELS_V2 = {
     "easy": {"train": _v2_heave([3.0, 3.5], [16.0, 20.0]), "test": _v2_heave([3.5, 4.0], [16.0, 20.0])},
     "medium": {"train": _v2_heave([4.5, 5.0], [16.0, 20.0]), "test": _v2_heave([5.0, 5.5], [16.0, 20.0])},
