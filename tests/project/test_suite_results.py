@@ -205,8 +205,9 @@ def test_the_bound_normalised_aggregates_are_rliables_over_the_v2_hard_tasks(dat
             assert m["iqm"][0] == pytest.approx(metrics.aggregate_iqm(matrix), rel=1e-12)
             assert m["mean"][0] == pytest.approx(matrix.mean(), rel=1e-12)
             assert m["iqm"][1] <= m["iqm"][0] + 1e-9 and m["iqm"][0] <= m["iqm"][2] + 1e-9
-    # each run's score is the task's references applied to its cost: zero control's runs average 0
-    # (to the rounding of the committed episode costs)
+    # each run's score is the task's references applied to its cost: zero control's runs average 0,
+    # to the committed costs' 8 significant digits (float32, relative 6e-8) over the smallest span
+    # J_zero - J_clair (VIV v2's, 0.017 of J_zero): at most 4e-6, so 1e-4 is a margin, not a fit
     for t in every["tasks"]:
         assert np.mean(data["headroom"][t]["methods"]["zero"]["run_scores"]) == pytest.approx(0.0, abs=1e-4)
     assert suite.BEST_DESIGN in every["methods"] and "zero" in every["methods"]
