@@ -98,13 +98,13 @@ trainers:
       --algo {algo} --no-residual --env {env} --recipe --timesteps {timesteps} --action-ramp {options}
       --eval-freq 25000 --eval-episodes 4 --checkpoint-freq 25000 --seed {seed} --out {run} --no-progress
     defaults: {algo: ppo, timesteps: 100000, options: ""}
-  suite_scratch_sac:  # SAC from scratch, 1 s decisions, force bounded to 15 % of the limits, 1M env steps
+  suite_scratch_sac:  # SAC (SB3's, or SBX's SAC, TQC or CrossQ) from scratch, 1 s decisions, force bounded to 15 % of the limits, 1M env steps
     program: train.py
     runs: runs/suite
     args: >-
-      --algo sac --no-residual --env {env} --recipe --timesteps {timesteps} {options} --eval-freq 5000
+      --algo {algo} --no-residual --env {env} --recipe --timesteps {timesteps} {options} --eval-freq 5000
       --eval-episodes 4 --checkpoint-freq 10000 --seed {seed} --out {run} --no-progress
-    defaults: {timesteps: 100000, options: ""}
+    defaults: {algo: sac, timesteps: 100000, options: ""}
   suite_residual_ppo:  # residual PPO on a baseline of baselines/registry.py, 1M env steps
     program: train.py
     runs: runs/suite

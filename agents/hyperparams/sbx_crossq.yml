@@ -1,8 +1,11 @@
 # SBX CrossQ (JAX, the [jax] extra: pip install -e ".[jax]") recipes for riser-gym in
 # rl-baselines3-zoo's format (see ppo.yml for how to run them with train.py --recipe).
-# Every hyperparameter is given. Not searched for CrossQ's learning: sbx_sac.yml's settings (SB3
-# SAC's recipes carried over to SBX) with CrossQ's own update (no target networks, so no tau; the
-# actor updated every 3 critic updates and a step size of 1e-3, SBX's defaults) and networks sized
+# Every hyperparameter is given: sbx_sac.yml's settings before its search (SB3 SAC's recipes
+# carried over to SBX) with CrossQ's own update (no target networks, so no tau; the actor updated
+# every 3 critic updates and a step size of 1e-3, SBX's defaults), which a recorded search on the
+# random task kept (sweeps/sbx_search.yaml: its best of 4 samples of the step sizes and the
+# discount scored 22.5 on the validation episodes, these settings 21.6:
+# sweeps/sbx_recipe_point.yaml; results/tuning/sbx_search/), and networks sized
 # for speed on this task: SB3 SAC's [64, 64] for the actor and the critics. CrossQ's defaults
 # ([256, 256] actor, [1024, 1024] critics) ran at 14 agent steps/s on 8 envs against SB3 SAC's 63
 # (issue 33's probe); with [256, 256] critics it still ran at 0.6x SB3 SAC's env steps/s, with

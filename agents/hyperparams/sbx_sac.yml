@@ -1,7 +1,10 @@
 # SBX SAC (JAX, the [jax] extra: pip install -e ".[jax]") recipes for riser-gym in
 # rl-baselines3-zoo's format (see ppo.yml for how to run them with train.py --recipe).
-# Every hyperparameter is given. Not searched for SBX: SB3 SAC's recipes (sac.yml, each of their
-# choices measured with SB3's SAC) carried over, less what SBX does not have. SBX's actor learns
+# Every hyperparameter is given: SB3 SAC's recipes (sac.yml, each of their choices measured with
+# SB3's SAC) carried over, less what SBX does not have, and from scratch the step sizes and the
+# discount that a recorded search found on the random task (sweeps/sbx_search.yaml, its best of 4
+# samples, rounded to two digits; results/tuning/sbx_search/: 21.7 on its validation episodes
+# against 33.2 with 3e-4, 3e-4 and 0.99 before it, sweeps/sbx_recipe_point.yaml). SBX's actor learns
 # its log std as an output of the network (no log_std_init: sac.yml's quiet -3 start has no
 # counterpart), and its use_sde holds the exploration noise for sde_sample_freq decisions instead
 # of drawing a state-dependent noise matrix.
@@ -16,13 +19,13 @@ RiserVessel3D-v1: &scratch
     - riser_gym.wrappers.ActionScale:
         scale: 0.15
     - riser_gym.wrappers.PreviousAction
-  learning_rate: 3.0e-4
-  qf_learning_rate: 3.0e-4
+  learning_rate: 5.1e-4
+  qf_learning_rate: 1.6e-3
   buffer_size: 200000
   learning_starts: 0
   batch_size: 256
   tau: 0.005
-  gamma: 0.99
+  gamma: 0.995
   train_freq: 1
   gradient_steps: 2
   policy_delay: 1

@@ -106,15 +106,12 @@ def test_committed_sweep_files_expand_into_named_checked_trials():
         50_000,
         8,
     )
-    for name in (
-        "tiny.yaml",
-        "residual_search.yaml",
-        "results_long.yaml",
-        "results_random_smooth.yaml",
-        "results_pd_base.yaml",
-        "results_long_lr3e-5.yaml",
-    ):
-        assert sweep.load_spec(SWEEPS / name)["name"] == Path(name).stem
+    committed = sorted(SWEEPS.glob("*.yaml"))
+    assert len(committed) >= 12
+    for path in committed:  # every committed file loads, is named after itself, and its trials pass train.py's checks
+        spec = sweep.load_spec(path)
+        assert spec["name"] == path.stem
+        assert sweep.expand_trials(spec, "/tmp/never")
 
 
 @pytest.mark.parametrize(
