@@ -457,6 +457,49 @@ suite:
     status: current
     train: {trainer: suite_scratch_sac}
     curves: validation
+  suite_sbx_sac_scratch:
+    label: SBX SAC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
+    method: SBX SAC from scratch
+    envs:
+      RiserVIVHard-v2: [0, 1, 2]
+      RiserActuatorHard-v1: [0, 1, 2]
+      RiserSensorFaultsHard-v1: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1, 2]
+      RiserOffshoreHard-v2: [0, 1, 2]
+    status: current
+    train: {trainer: suite_scratch_sac, algo: sbx_sac}
+    curves: validation
+  suite_sbx_crossq_scratch:
+    label: SBX CrossQ (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
+    method: SBX CrossQ from scratch
+    envs:
+      RiserVIVHard-v2: [0, 1, 2]
+      RiserActuatorHard-v1: [0, 1, 2]
+      RiserSensorFaultsHard-v1: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1, 2]
+      RiserOffshoreHard-v2: [0, 1, 2]
+    status: current
+    train: {trainer: suite_scratch_sac, algo: sbx_crossq}
+    curves: validation
+  suite_sbx_crossq_scratch_2m:
+    label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 2M env steps
+    method: SBX CrossQ from scratch
+    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 200000}
+    curves: validation
+  suite_sbx_tqc_scratch:
+    label: SBX TQC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml and sbx_tqc_quantiles.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
+    method: SBX TQC from scratch
+    envs:
+      RiserVIVHard-v2: [0, 1, 2]
+      RiserActuatorHard-v1: [0, 1, 2]
+      RiserSensorFaultsHard-v1: [0, 1, 2]
+      RiserHeaveHard-v2: [0, 1, 2]
+      RiserOffshoreHard-v2: [0, 1, 2]
+    status: current
+    train: {trainer: suite_scratch_sac, algo: sbx_tqc}
+    curves: validation
   suite_sac_scratch_nosde:
     label: SAC from scratch as suite_sac_scratch with Gaussian exploration instead of gSDE (use_sde False), 1M env steps
     method: SAC from scratch
