@@ -488,6 +488,13 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 200000}
     curves: validation
+  suite_sbx_crossq_scratch_4m:
+    label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 4M env steps
+    method: SBX CrossQ from scratch
+    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 400000}
+    curves: validation
   suite_sbx_tqc_scratch:
     label: SBX TQC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml and sbx_tqc_quantiles.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SBX TQC from scratch
