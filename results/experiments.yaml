@@ -460,7 +460,7 @@ suite:
   suite_sbx_sac_scratch:
     label: SBX SAC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SBX SAC from scratch
-    envs:
+    envs: &sbx_suite_tasks  # suite v2's hard tasks (actuator and faults v2 are v1's), 3 seeds
       RiserVIVHard-v2: [0, 1, 2]
       RiserActuatorHard-v1: [0, 1, 2]
       RiserSensorFaultsHard-v1: [0, 1, 2]
@@ -472,12 +472,7 @@ suite:
   suite_sbx_crossq_scratch:
     label: SBX CrossQ (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SBX CrossQ from scratch
-    envs:
-      RiserVIVHard-v2: [0, 1, 2]
-      RiserActuatorHard-v1: [0, 1, 2]
-      RiserSensorFaultsHard-v1: [0, 1, 2]
-      RiserHeaveHard-v2: [0, 1, 2]
-      RiserOffshoreHard-v2: [0, 1, 2]
+    envs: *sbx_suite_tasks
     status: current
     train: {trainer: suite_scratch_sac, algo: sbx_crossq}
     curves: validation
@@ -498,12 +493,7 @@ suite:
   suite_sbx_tqc_scratch:
     label: SBX TQC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml and sbx_tqc_quantiles.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SBX TQC from scratch
-    envs:
-      RiserVIVHard-v2: [0, 1, 2]
-      RiserActuatorHard-v1: [0, 1, 2]
-      RiserSensorFaultsHard-v1: [0, 1, 2]
-      RiserHeaveHard-v2: [0, 1, 2]
-      RiserOffshoreHard-v2: [0, 1, 2]
+    envs: *sbx_suite_tasks
     status: current
     train: {trainer: suite_scratch_sac, algo: sbx_tqc}
     curves: validation
