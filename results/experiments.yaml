@@ -479,16 +479,23 @@ suite:
   suite_sbx_crossq_scratch_2m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 2M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 200000}
     curves: validation
   suite_sbx_crossq_scratch_4m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 4M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 400000}
+    curves: validation
+  suite_sbx_crossq_scratch_8m:
+    label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 8M env steps
+    method: SBX CrossQ from scratch
+    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 800000}
     curves: validation
   suite_sbx_tqc_scratch:
     label: SBX TQC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml and sbx_tqc_quantiles.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
@@ -523,7 +530,7 @@ suite:
     train: {trainer: suite_apg, window: 200, iterations: 79}
     curves: apg
   suite_ppo_residual_lqg_actuator:
-    label: residual PPO on the actuator-aware LQG (the random task's residual recipe), 1M env steps
+    label: residual PPO on the actuator-aware LQG (the random task's residual recipe, with the safe start of docs/training.md), 1M env steps
     method: residual PPO
     envs: {RiserActuatorHard-v1: [0, 1, 2]}
     status: current

@@ -425,6 +425,7 @@ def build(tasks=None) -> dict:
         "bound_aggregates_unsolved": bound_aggregates(headroom, unsolved_only=True),
         "v2_hard": cost_table(v2_hard_tasks()),
         "offshore": offshore_family(),
+        "ladders": budget_ladders(),
         "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
         "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in hard_ids},
         "transfer": transfer(),
@@ -477,6 +478,7 @@ def markdown(data: dict) -> str:
     lines += _bound_aggregate_lines(data)
     lines += _v2_lines(data)
     lines += _offshore_lines(data)
+    lines += _ladder_lines(data)
     lines += _head_to_head_lines(data)
     lines += _transfer_lines(data)
     lines += _nominal_lines(data)
@@ -741,6 +743,117 @@ def cost_table(env_ids) -> dict[str, dict[str, dict]]:
 def offshore_family() -> dict[str, dict[str, dict]]:
     """Every committed method on each level of the composite offshore family (:func:`cost_table`)."""
     return cost_table(scenarios.suite(2)["offshore"].values())
+
+
+#: A doubling of a method's budget that lowers its selected validation cost by less than this
+#: share is the method's plateau on that task (issue 33's rule for how long to train).
+PLATEAU_GAIN = 0.02
+#: A family id's budget suffix: ``suite_ppo_scratch_8m`` is ``suite_ppo_scratch`` at 8M env steps.
+_BUDGET_SUFFIX = re.compile(r"_\d+m$")
+
+
+def selected_validation(d: Path) -> float:
+    """The validation cost of the model a run selected: the least of its periodic validation
+    costs (``evaluations.json``: the training split's validation seeds), the one its
+    ``best_model.zip`` was saved at."""
+    return min(r["score"] for r in json.loads((d / "evaluations.json").read_text()))
+
+
+def ladder_steps(costs: dict[int, float]) -> list[dict]:
+    """One method's budgets on one task, in order of budget: ``{"env_steps", "cost", "change",
+    "doubling", "plateau"}``, ``change`` the relative change of the selected validation cost
+    from the budget before (``None`` for the first), ``doubling`` whether this budget is twice
+    that one, ``plateau`` whether it is a doubling that lowered the cost by less than
+    :data:`PLATEAU_GAIN` (a wider step says nothing about a doubling)."""
+    steps, previous = [], None
+    for env_steps in sorted(costs):
+        cost = float(costs[env_steps])
+        change = None if previous is None else cost / previous[1] - 1
+        doubling = previous is not None and env_steps == 2 * previous[0]
+        plateau = doubling and change > -PLATEAU_GAIN
+        steps.append({"env_steps": env_steps, "cost": cost, "change": change, "doubling": doubling, "plateau": plateau})
+        previous = (env_steps, cost)
+    return steps
+
+
+def budget_ladders() -> dict[str, dict[str, dict]]:
+    """``{training env: {family without its budget: {"method", "budgets", "seeds"}}}``: every
+    suite family of the manifest that selects on validation, its families at other budgets
+    (the same id with another ``_<n>m``) gathered, each budget's selected validation cost the
+    mean over its seeds (:func:`selected_validation`, :func:`ladder_steps`), the methods of a
+    task ordered by their cost at the smallest budget."""
+    from agents.run import RunConfig
+    from results.manifest import load
+
+    gathered: dict[str, dict[str, dict]] = {}
+    for family in load().suite.values():
+        if family.curves != "validation":
+            continue
+        for env_id in family.envs:
+            dirs = family.model_dirs(env_id)
+            config = RunConfig.load(dirs[0])
+            entry = gathered.setdefault(env_id, {}).setdefault(
+                _BUDGET_SUFFIX.sub("", family.id), {"method": family.method, "costs": {}, "seeds": {}}
+            )
+            budget = config.timesteps * config.action_repeat  # a run counts decisions
+            entry["costs"][budget] = float(np.mean([selected_validation(d) for d in dirs]))
+            entry["seeds"][budget] = len(dirs)
+    out = {}
+    for env_id, chains in gathered.items():
+        ladders = {
+            chain: {"method": e["method"], "budgets": ladder_steps(e["costs"]), "seeds": e["seeds"]}
+            for chain, e in chains.items()
+        }
+        out[env_id] = dict(
+            sorted(ladders.items(), key=lambda kv: (kv[1]["budgets"][0]["env_steps"], kv[1]["budgets"][0]["cost"]))
+        )
+    return out
+
+
+def _ladder_lines(data: dict) -> list[str]:
+    """The budgets table: per task and method, the selected validation cost at each budget, the
+    change per step, and whether a doubling has reached the plateau."""
+    ladders = data.get("ladders", {})
+    if not ladders:
+        return []
+    budgets = sorted({s["env_steps"] for chains in ladders.values() for c in chains.values() for s in c["budgets"]})
+    lines = [
+        "Budgets and plateaus: each trained method's selected validation cost (the least of its periodic "
+        "validation costs, 4 episodes of the training split, mean over its seeds; lower is better) at each "
+        "budget in env steps, with its change from the budget before. A method is at its plateau where doubling "
+        f"its budget lowers that cost by less than {100 * PLATEAU_GAIN:.0f} %. Per task the methods are in order of "
+        "their cost at their smallest budget; the two strongest at 1M env steps are in bold. A longer run "
+        "selects among more evaluations, which biases its minimum down a little. Built from the committed "
+        "`evaluations.json` of each model (`python -m results.suite --no-evaluate`).",
+        "",
+        "| task | method (family) | " + " | ".join(f"{b / 1e6:g}M" for b in budgets) + " | plateau |",
+        "|---|---|" + "---|" * (len(budgets) + 1),
+    ]
+    for env_id, chains in ladders.items():
+        at_1m = sorted(
+            (s["cost"], chain) for chain, c in chains.items() for s in c["budgets"] if s["env_steps"] == 1_000_000
+        )
+        strongest = {chain for _, chain in at_1m[:2]}
+        for chain, c in chains.items():
+            by_budget = {s["env_steps"]: s for s in c["budgets"]}
+            cells = []
+            for b in budgets:
+                s = by_budget.get(b)
+                change = "" if s is None or s["change"] is None else f" ({100 * s['change']:+.1f} %)"
+                cells.append("" if s is None else f"{s['cost']:.3g}{change}")
+            reached = [s for s in c["budgets"] if s["plateau"]]
+            last = c["budgets"][-1]
+            if reached:
+                verdict = f"yes, at {reached[0]['env_steps'] / 1e6:g}M"
+            elif len(c["budgets"]) == 1:
+                verdict = "one budget"
+            elif last["doubling"]:
+                verdict = f"no (last doubling {100 * last['change']:+.1f} %)"
+            else:
+                verdict = "no doubling measured"
+            name = f"**{c['method']}**" if chain in strongest else c["method"]
+            lines.append(f"| `{env_id}` | {name} (`{chain}`) | " + " | ".join(cells) + f" | {verdict} |")
+    return [*lines, ""]
 
 
 def _cost_lines(table: dict[str, dict[str, dict]], caption: str) -> list[str]:

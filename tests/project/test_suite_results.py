@@ -211,3 +211,42 @@ def test_the_bound_normalised_aggregates_are_rliables_over_the_v2_hard_tasks(dat
     for t in every["tasks"]:
         assert np.mean(data["headroom"][t]["methods"]["zero"]["run_scores"]) == pytest.approx(0.0, abs=1e-4)
     assert suite.BEST_DESIGN in every["methods"] and "zero" in every["methods"]
+
+
+def test_a_plateau_is_a_doubling_that_gains_less_than_the_rule():
+    """The budgets table's rule (issue 33): a doubling of the budget that lowers the selected
+    validation cost by less than 2 % is the plateau; a wider step is not a doubling."""
+    steps = suite.ladder_steps({4_000_000: 37.6, 1_000_000: 40.0, 2_000_000: 38.0, 16_000_000: 30.0})
+    assert [s["env_steps"] for s in steps] == [1_000_000, 2_000_000, 4_000_000, 16_000_000]
+    assert steps[0]["change"] is None and not steps[0]["doubling"]
+    assert steps[1]["change"] == pytest.approx(-0.05) and steps[1]["doubling"] and not steps[1]["plateau"]
+    assert steps[2]["change"] == pytest.approx(37.6 / 38.0 - 1) and steps[2]["plateau"]  # -1.05 %
+    assert not steps[3]["doubling"] and not steps[3]["plateau"]  # 4M -> 16M: not one doubling
+    assert suite.ladder_steps({1_000_000: 10.0, 2_000_000: 10.5})[1]["plateau"]  # worse is a plateau too
+    assert not suite.ladder_steps({1_000_000: 10.0, 2_000_000: 9.7})[1]["plateau"]  # -3 %
+
+
+def test_the_budgets_table_gathers_each_family_across_its_budgets(data):
+    """Every suite family that selects on validation is in the budgets table under its id without
+    the budget, at the budget its runs trained for, with its seeds' mean selected validation cost."""
+    from agents.run import RunConfig
+    from results.manifest import load
+
+    ladders = data["ladders"]
+    for family in load().suite.values():
+        if family.curves != "validation":
+            continue
+        chain = suite._BUDGET_SUFFIX.sub("", family.id)
+        for env_id in family.envs:
+            dirs = family.model_dirs(env_id)
+            config = RunConfig.load(dirs[0])
+            budget = config.timesteps * config.action_repeat
+            step = next(s for s in ladders[env_id][chain]["budgets"] if s["env_steps"] == budget)
+            records = [json.loads((d / "evaluations.json").read_text()) for d in dirs]
+            expected = np.mean([min(r["score"] for r in record) for record in records])
+            assert step["cost"] == pytest.approx(expected, rel=1e-12)
+    assert [s["env_steps"] for s in ladders["RiserActuatorHard-v1"]["suite_ppo_scratch"]["budgets"]] == [
+        1_000_000,
+        4_000_000,
+        8_000_000,
+    ]
