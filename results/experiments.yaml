@@ -537,14 +537,14 @@ suite:
     train: {trainer: suite_residual_ppo, base: lqg_actuator}
     curves: validation
   suite_ppo_residual_lqg_faults:
-    label: residual PPO on the sensor-fault-aware LQG (the random task's residual recipe), 1M env steps
+    label: residual PPO on the sensor-fault-aware LQG (the random task's residual recipe, with the safe start of docs/training.md), 1M env steps
     method: residual PPO
     envs: {RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: current
     train: {trainer: suite_residual_ppo, base: lqg_faults}
     curves: validation
   suite_ppo_residual_lqg:
-    label: residual PPO on LQG (the random task's residual recipe), 1M env steps
+    label: residual PPO on LQG (the random task's residual recipe, with the safe start of docs/training.md), 1M env steps
     method: residual PPO
     envs: {RiserVIVHard-v1: [0, 1, 2], RiserHeaveHard-v1: [0, 1, 2]}
     status: current

@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import csv
 import fcntl
+import functools
 import json
 import math
 import os
@@ -166,7 +167,7 @@ def headroom_entries() -> dict[str, dict | None]:
                     if score is None
                     else protocol.bound_normalized_score(runs, h["zero"], h["clairvoyant"]).tolist(),
                     "closed": (h["design"] - cost) / span if span > 0 else None,
-                    "learned": name not in BASELINE_NAMES,
+                    "learned": name not in BASELINE_NAMES and not keeps_its_base(name, env_id),
                 }
         out[env_id] = entry
     return out
@@ -278,10 +279,28 @@ def method_runs(costs: dict[str, dict[int, float]]) -> dict[str, np.ndarray]:
     return runs
 
 
+@functools.cache
+def _suite_families() -> dict:
+    """The manifest's suite families, read once a process (a page's build asks for them per method)."""
+    from results.manifest import load
+
+    return load().suite
+
+
+def keeps_its_base(family_id: str, env_id: str) -> bool:
+    """Whether every model of a suite family scored on ``env_id`` selected its untrained start:
+    a residual run that kept its base law (:func:`selected_validation`), which is then the
+    design itself, not a learned policy."""
+    family = _suite_families().get(family_id)
+    train_env = None if family is None or family.curves != "validation" else family.env_for(env_id)
+    return train_env is not None and all(selected_validation(d)[1] for d in family.model_dirs(train_env))
+
+
 def head_to_head(env_id: str, reps: int = 10_000, seed: int = 0, test_model: bool = True) -> dict | None:
-    """The best trained method against the best model-based design (zero control excluded) on
-    one task, by mean cost: the difference of their mean costs (baseline minus learned, so
-    positive means the learned one is better) with a 95 % two-level bootstrap interval
+    """The best trained method (a family that kept its base law left out: :func:`keeps_its_base`)
+    against the best model-based design (zero control excluded) on one task, by mean cost: the
+    difference of their mean costs (baseline minus learned, so positive means the learned one is
+    better) with a 95 % two-level bootstrap interval
     (training seeds and episodes resampled, the episodes paired between the two).
     ``test_model=False`` leaves out the designs that read the test split's scenario model
     (``Baseline.test_model``), so both sides know only the training split. ``None`` where no
@@ -292,6 +311,7 @@ def head_to_head(env_id: str, reps: int = 10_000, seed: int = 0, test_model: boo
         match = re.fullmatch(r"(?P<family>.+)_s(?P<seed>\d+)", name)
         if match and name not in BASELINE_NAMES:
             trained.setdefault(match["family"], {})[int(match["seed"])] = by_seed
+    trained = {family: runs for family, runs in trained.items() if not keeps_its_base(family, env_id)}
     if not trained:
         return None
     designs = {
@@ -752,11 +772,13 @@ PLATEAU_GAIN = 0.02
 _BUDGET_SUFFIX = re.compile(r"_\d+m$")
 
 
-def selected_validation(d: Path) -> float:
+def selected_validation(d: Path) -> tuple[float, bool]:
     """The validation cost of the model a run selected: the least of its periodic validation
     costs (``evaluations.json``: the training split's validation seeds), the one its
-    ``best_model.zip`` was saved at."""
-    return min(r["score"] for r in json.loads((d / "evaluations.json").read_text()))
+    ``best_model.zip`` was saved at; and whether that is its untrained start (the evaluation at
+    step 0 that a residual run makes: its base law, ``--evaluate-start``)."""
+    best = min(json.loads((d / "evaluations.json").read_text()), key=lambda r: r["score"])
+    return best["score"], best["timesteps"] == 0
 
 
 def ladder_steps(costs: dict[int, float]) -> list[dict]:
@@ -777,11 +799,12 @@ def ladder_steps(costs: dict[int, float]) -> list[dict]:
 
 
 def budget_ladders() -> dict[str, dict[str, dict]]:
-    """``{training env: {family without its budget: {"method", "budgets", "seeds"}}}``: every
+    """``{training env: {family without its budget: {"method", "budgets", "seeds", "untrained"}}}``: every
     suite family of the manifest that selects on validation, its families at other budgets
     (the same id with another ``_<n>m``) gathered, each budget's selected validation cost the
-    mean over its seeds (:func:`selected_validation`, :func:`ladder_steps`), the methods of a
-    task ordered by their cost at the smallest budget."""
+    mean over its seeds (:func:`selected_validation`, :func:`ladder_steps`; ``untrained``: per
+    budget, how many seeds selected their untrained start), the methods of a task ordered by
+    their cost at the smallest budget."""
     from agents.run import RunConfig
     from results.manifest import load
 
@@ -793,15 +816,22 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
             dirs = family.model_dirs(env_id)
             config = RunConfig.load(dirs[0])
             entry = gathered.setdefault(env_id, {}).setdefault(
-                _BUDGET_SUFFIX.sub("", family.id), {"method": family.method, "costs": {}, "seeds": {}}
+                _BUDGET_SUFFIX.sub("", family.id), {"method": family.method, "costs": {}, "seeds": {}, "untrained": {}}
             )
             budget = config.timesteps * config.action_repeat  # a run counts decisions
-            entry["costs"][budget] = float(np.mean([selected_validation(d) for d in dirs]))
+            selected = [selected_validation(d) for d in dirs]
+            entry["costs"][budget] = float(np.mean([cost for cost, _ in selected]))
             entry["seeds"][budget] = len(dirs)
+            entry["untrained"][budget] = sum(start for _, start in selected)
     out = {}
     for env_id, chains in gathered.items():
         ladders = {
-            chain: {"method": e["method"], "budgets": ladder_steps(e["costs"]), "seeds": e["seeds"]}
+            chain: {
+                "method": e["method"],
+                "budgets": ladder_steps(e["costs"]),
+                "seeds": e["seeds"],
+                "untrained": e["untrained"],
+            }
             for chain, e in chains.items()
         }
         out[env_id] = dict(
@@ -822,7 +852,8 @@ def _ladder_lines(data: dict) -> list[str]:
         "validation costs, 4 episodes of the training split, mean over its seeds; lower is better) at each "
         "budget in env steps, with its change from the budget before. A method is at its plateau where doubling "
         f"its budget lowers that cost by less than {100 * PLATEAU_GAIN:.0f} %. Per task the methods are in order of "
-        "their cost at their smallest budget; the two strongest at 1M env steps are in bold. A longer run "
+        "their cost at their smallest budget; the two strongest at 1M env steps that learned are in bold (a "
+        "cell marked *base* is a residual run's untrained start, its base law, selected by every seed). A longer run "
         "selects among more evaluations, which biases its minimum down a little. Built from the committed "
         "`evaluations.json` of each model (`python -m results.suite --no-evaluate`).",
         "",
@@ -831,7 +862,10 @@ def _ladder_lines(data: dict) -> list[str]:
     ]
     for env_id, chains in ladders.items():
         at_1m = sorted(
-            (s["cost"], chain) for chain, c in chains.items() for s in c["budgets"] if s["env_steps"] == 1_000_000
+            (s["cost"], chain)
+            for chain, c in chains.items()
+            for s in c["budgets"]
+            if s["env_steps"] == 1_000_000 and c["untrained"][s["env_steps"]] < c["seeds"][s["env_steps"]]
         )
         strongest = {chain for _, chain in at_1m[:2]}
         for chain, c in chains.items():
@@ -840,7 +874,8 @@ def _ladder_lines(data: dict) -> list[str]:
             for b in budgets:
                 s = by_budget.get(b)
                 change = "" if s is None or s["change"] is None else f" ({100 * s['change']:+.1f} %)"
-                cells.append("" if s is None else f"{s['cost']:.3g}{change}")
+                base = s is not None and c["untrained"][b] == c["seeds"][b]
+                cells.append("" if s is None else f"{s['cost']:.3g}{change}" + (" *base*" if base else ""))
             reached = [s for s in c["budgets"] if s["plateau"]]
             last = c["budgets"][-1]
             if reached:

@@ -245,8 +245,23 @@ def test_the_budgets_table_gathers_each_family_across_its_budgets(data):
             records = [json.loads((d / "evaluations.json").read_text()) for d in dirs]
             expected = np.mean([min(r["score"] for r in record) for record in records])
             assert step["cost"] == pytest.approx(expected, rel=1e-12)
+            starts = sum(min(record, key=lambda r: r["score"])["timesteps"] == 0 for record in records)
+            assert ladders[env_id][chain]["untrained"][budget] == starts
     assert [s["env_steps"] for s in ladders["RiserActuatorHard-v1"]["suite_ppo_scratch"]["budgets"]] == [
         1_000_000,
         4_000_000,
         8_000_000,
     ]
+
+
+def test_a_residual_that_kept_its_base_is_not_the_best_learned(data):
+    """A residual family whose every seed selected its untrained start (its base law) is the
+    design, not a learned policy: the head-to-head and the headroom table pass it over."""
+    family, env_id = "suite_ppo_residual_lqg_actuator", "RiserActuatorHard-v1"
+    assert suite.keeps_its_base(family, env_id) and suite.keeps_its_base(family, "RiserActuatorHard-v2")
+    assert not suite.keeps_its_base("suite_ppo_scratch_8m", env_id)
+    assert not suite.keeps_its_base("lqg_actuator", env_id)  # a baseline, not a family
+    costs = suite.method_runs(suite.read_costs(env_id))
+    assert costs[family].mean() < data["head_to_head"][env_id]["learned_cost"]  # the cheapest, and passed over
+    assert data["head_to_head"][env_id]["learned"] != family
+    assert not data["headroom"]["RiserActuatorHard-v2"]["methods"][family]["learned"]
