@@ -497,6 +497,16 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 800000}
     curves: validation
+  suite_sbx_crossq_scratch_tuned:
+    label: SBX CrossQ (JAX) from scratch with actuator hard's searched step sizes and discount (sweeps/sbx_crossq_hard.yaml's best sample there), 1M env steps
+    method: SBX CrossQ from scratch, tuned on the task
+    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    status: ablation
+    train:
+      trainer: suite_scratch_sac
+      algo: sbx_crossq
+      options: --hp learning_rate=1.6925e-4 qf_learning_rate=1.3275e-3 gamma=0.98
+    curves: validation
   suite_sbx_tqc_scratch:
     label: SBX TQC (JAX) from scratch (the random task's searched recipe, sweeps/sbx_search.yaml and sbx_tqc_quantiles.yaml; 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SBX TQC from scratch
