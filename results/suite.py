@@ -806,10 +806,9 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
     budget, how many seeds selected their untrained start), the methods of a task ordered by
     their cost at the smallest budget."""
     from agents.run import RunConfig
-    from results.manifest import load
 
     gathered: dict[str, dict[str, dict]] = {}
-    for family in load().suite.values():
+    for family in _suite_families().values():
         if family.curves != "validation":
             continue
         for env_id in family.envs:
@@ -849,7 +848,7 @@ def _ladder_lines(data: dict) -> list[str]:
     budgets = sorted({s["env_steps"] for chains in ladders.values() for c in chains.values() for s in c["budgets"]})
     lines = [
         "Budgets and plateaus: each trained method's selected validation cost (the least of its periodic "
-        "validation costs, 4 episodes of the training split, mean over its seeds; lower is better) at each "
+        "validation costs on the training split's validation episodes, mean over its seeds; lower is better) at each "
         "budget in env steps, with its change from the budget before. A method is at its plateau where doubling "
         f"its budget lowers that cost by less than {100 * PLATEAU_GAIN:.0f} %. Per task the methods are in order of "
         "their cost at their smallest budget; the two strongest at 1M env steps that learned are in bold (a "
