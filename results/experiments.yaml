@@ -369,7 +369,7 @@ suite:
   suite_ppo_scratch_2m:
     label: PPO from scratch as suite_ppo_scratch, 2M env steps (the recipe's budget on the base tasks)
     method: PPO from scratch
-    envs: {RiserHeaveHard-v1: [0, 1, 2]}
+    envs: {RiserHeaveHard-v1: [0, 1, 2], RiserVIVHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 200000}
     curves: validation
@@ -479,7 +479,7 @@ suite:
   suite_sbx_crossq_scratch_2m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 2M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2], RiserVIVHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 200000}
     curves: validation
@@ -513,6 +513,13 @@ suite:
     envs: *sbx_suite_tasks
     status: current
     train: {trainer: suite_scratch_sac, algo: sbx_tqc}
+    curves: validation
+  suite_sbx_tqc_scratch_2m:
+    label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 2M env steps
+    method: SBX TQC from scratch
+    envs: {RiserHeaveHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 200000}
     curves: validation
   suite_sac_scratch_nosde:
     label: SAC from scratch as suite_sac_scratch with Gaussian exploration instead of gSDE (use_sde False), 1M env steps

@@ -799,12 +799,13 @@ def ladder_steps(costs: dict[int, float]) -> list[dict]:
 
 
 def budget_ladders() -> dict[str, dict[str, dict]]:
-    """``{training env: {family without its budget: {"method", "budgets", "seeds", "untrained"}}}``: every
-    suite family of the manifest that selects on validation, its families at other budgets
-    (the same id with another ``_<n>m``) gathered, each budget's selected validation cost the
-    mean over its seeds (:func:`selected_validation`, :func:`ladder_steps`; ``untrained``: per
-    budget, how many seeds selected their untrained start), the methods of a task ordered by
-    their cost at the smallest budget."""
+    """``{training env: {family without its budget: {"method", "budgets", "seeds", "untrained",
+    "current"}}}``: every suite family of the manifest that selects on validation, its families at
+    other budgets (the same id with another ``_<n>m``) gathered, each budget's selected validation
+    cost the mean over its seeds (:func:`selected_validation`, :func:`ladder_steps`; ``untrained``:
+    per budget, how many seeds selected their untrained start; ``current``: per budget, whether
+    that family is the suite's own setting of its method on the task, ``status: current``, not an
+    ablation), the methods of a task ordered by their cost at the smallest budget."""
     from agents.run import RunConfig
 
     gathered: dict[str, dict[str, dict]] = {}
@@ -814,14 +815,14 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
         for env_id in family.envs:
             dirs = family.model_dirs(env_id)
             config = RunConfig.load(dirs[0])
-            entry = gathered.setdefault(env_id, {}).setdefault(
-                _BUDGET_SUFFIX.sub("", family.id), {"method": family.method, "costs": {}, "seeds": {}, "untrained": {}}
-            )
+            fresh = {"method": family.method, **{k: {} for k in ("costs", "seeds", "untrained", "current")}}
+            entry = gathered.setdefault(env_id, {}).setdefault(_BUDGET_SUFFIX.sub("", family.id), fresh)
             budget = config.timesteps * config.action_repeat  # a run counts decisions
             selected = [selected_validation(d) for d in dirs]
             entry["costs"][budget] = float(np.mean([cost for cost, _ in selected]))
             entry["seeds"][budget] = len(dirs)
             entry["untrained"][budget] = sum(start for _, start in selected)
+            entry["current"][budget] = family.status[env_id] == "current"
     out = {}
     for env_id, chains in gathered.items():
         ladders = {
@@ -830,6 +831,7 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
                 "budgets": ladder_steps(e["costs"]),
                 "seeds": e["seeds"],
                 "untrained": e["untrained"],
+                "current": e["current"],
             }
             for chain, e in chains.items()
         }
@@ -837,6 +839,21 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
             sorted(ladders.items(), key=lambda kv: (kv[1]["budgets"][0]["env_steps"], kv[1]["budgets"][0]["cost"]))
         )
     return out
+
+
+def strongest_at_1m(chains: dict[str, dict], n: int = 2) -> list[str]:
+    """The ``n`` strongest methods of one task's budget ladders (:func:`budget_ladders`) by their
+    selected validation cost at 1M env steps, the ones issue 33's plateau rule runs on: among the
+    suite's own settings of each method (``current``; a variant such as a task-tuned recipe or
+    another exploration is an ablation of its method, not another method), and only those that
+    learned (a residual whose every seed kept its untrained start is its base law)."""
+    at_1m = sorted(
+        (s["cost"], chain)
+        for chain, c in chains.items()
+        for s in c["budgets"]
+        if s["env_steps"] == 1_000_000 and c["current"][1_000_000] and c["untrained"][1_000_000] < c["seeds"][1_000_000]
+    )
+    return [chain for _, chain in at_1m[:n]]
 
 
 def _ladder_lines(data: dict) -> list[str]:
@@ -851,7 +868,8 @@ def _ladder_lines(data: dict) -> list[str]:
         "validation costs on the training split's validation episodes, mean over its seeds; lower is better) at each "
         "budget in env steps, with its change from the budget before. A method is at its plateau where doubling "
         f"its budget lowers that cost by less than {100 * PLATEAU_GAIN:.0f} %. Per task the methods are in order of "
-        "their cost at their smallest budget; the two strongest at 1M env steps that learned are in bold (a "
+        "their cost at their smallest budget; the two strongest at 1M env steps that learned, among the suite's own "
+        "settings of each method (an ablation such as a task-tuned recipe is not another method), are in bold (a "
         "cell marked *base* is a residual run's untrained start, its base law, selected by every seed). A longer run "
         "selects among more evaluations, which biases its minimum down a little. Built from the committed "
         "`evaluations.json` of each model (`python -m results.suite --no-evaluate`).",
@@ -860,13 +878,7 @@ def _ladder_lines(data: dict) -> list[str]:
         "|---|---|" + "---|" * (len(budgets) + 1),
     ]
     for env_id, chains in ladders.items():
-        at_1m = sorted(
-            (s["cost"], chain)
-            for chain, c in chains.items()
-            for s in c["budgets"]
-            if s["env_steps"] == 1_000_000 and c["untrained"][s["env_steps"]] < c["seeds"][s["env_steps"]]
-        )
-        strongest = {chain for _, chain in at_1m[:2]}
+        strongest = set(strongest_at_1m(chains))
         for chain, c in chains.items():
             by_budget = {s["env_steps"]: s for s in c["budgets"]}
             cells = []

@@ -254,6 +254,32 @@ def test_the_budgets_table_gathers_each_family_across_its_budgets(data):
     ]
 
 
+def test_the_plateau_rule_runs_on_the_two_strongest_methods_that_learned():
+    """The two methods the plateau rule runs on are the cheapest at 1M among the suite's own
+    settings that learned: an ablation (a task-tuned recipe) and a residual that kept its base at
+    every seed are passed over, and a method without a 1M run is not ranked."""
+
+    def chain(cost, current=True, untrained=0, budget=1_000_000):
+        return {
+            "budgets": [{"env_steps": budget, "cost": cost}],
+            "seeds": {budget: 3},
+            "untrained": {budget: untrained},
+            "current": {budget: current},
+        }
+
+    chains = {
+        "residual": chain(20.0, untrained=3),
+        "tuned": chain(30.0, current=False),
+        "crossq": chain(31.0),
+        "history": chain(10.0, budget=4_000_000),
+        "ppo": chain(50.0),
+        "sac": chain(60.0),
+        "residual_partly": chain(40.0, untrained=2),
+    }
+    assert suite.strongest_at_1m(chains) == ["crossq", "residual_partly"]
+    assert suite.strongest_at_1m(chains, n=3) == ["crossq", "residual_partly", "ppo"]
+
+
 def test_a_residual_that_kept_its_base_is_not_the_best_learned(data):
     """A residual family whose every seed selected its untrained start (its base law) is the
     design, not a learned policy: the head-to-head and the headroom table pass it over."""
