@@ -421,7 +421,7 @@ suite:
   suite_ppo_scratch_privileged_4m:
     label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 4M env steps
     method: PPO from scratch, privileged critic
-    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    envs: {RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 400000, options: --privileged-critic}
     curves: validation
@@ -431,6 +431,13 @@ suite:
     envs: {RiserOffshoreHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 800000, options: --privileged-critic}
+    curves: validation
+  suite_ppo_scratch_privileged_16m:
+    label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 16M env steps
+    method: PPO from scratch, privileged critic
+    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, timesteps: 1600000, options: --privileged-critic}
     curves: validation
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
@@ -493,7 +500,7 @@ suite:
   suite_sbx_crossq_scratch_8m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 8M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 800000}
     curves: validation

@@ -96,6 +96,14 @@ def v2_hard_tasks() -> list[str]:
     return [levels["hard"] for levels in scenarios.suite(2).values()]
 
 
+def head_to_head_tasks(tasks=None) -> list[str]:
+    """The tasks of the head-to-head (:func:`head_to_head`): the v1 suite's hard level, then each
+    suite-v2 hard task with episodes of its own (a v2 task that is its v1 twin, seed by seed, is
+    scored once, under its v1 id: :func:`episodes_task`)."""
+    hard = hard_tasks(tasks)
+    return hard + [env_id for env_id in v2_hard_tasks() if episodes_task(env_id) == env_id and env_id not in hard]
+
+
 def episodes_task(env_id: str) -> str:
     """The task whose committed episodes are ``env_id``'s: its earlier version where the settings are
     unchanged (:func:`riser_gym.scenarios.earlier_twin`: the same episodes seed by seed), else itself."""
@@ -298,7 +306,9 @@ def keeps_its_base(family_id: str, env_id: str) -> bool:
 
 def head_to_head(env_id: str, reps: int = 10_000, seed: int = 0, test_model: bool = True) -> dict | None:
     """The best trained method (a family that kept its base law left out: :func:`keeps_its_base`)
-    against the best model-based design (zero control excluded) on one task, by mean cost: the
+    against the best design on one task (zero control among them: on VIV v2 doing nothing is
+    the best policy found, and a learned agent that beats only the feedback designs there has not
+    beaten the best design), by mean cost: the
     difference of their mean costs (baseline minus learned, so positive means the learned one is
     better) with a 95 % two-level bootstrap interval
     (training seeds and episodes resampled, the episodes paired between the two).
@@ -317,7 +327,7 @@ def head_to_head(env_id: str, reps: int = 10_000, seed: int = 0, test_model: boo
     designs = {
         name: _runs(by_seed)
         for name, by_seed in costs.items()
-        if name in BASELINE_NAMES and name != "zero" and (test_model or not BASELINES[name].test_model)
+        if name in BASELINE_NAMES and (test_model or not BASELINES[name].test_model)
     }
     episodes = sorted(next(iter(costs.values())))
     learned = {
@@ -446,8 +456,10 @@ def build(tasks=None) -> dict:
         "v2_hard": cost_table(v2_hard_tasks()),
         "offshore": offshore_family(),
         "ladders": budget_ladders(),
-        "head_to_head": {env_id: head_to_head(env_id) for env_id in hard_ids},
-        "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in hard_ids},
+        "head_to_head": {env_id: head_to_head(env_id) for env_id in head_to_head_tasks(tasks)},
+        "head_to_head_training_knowledge": {
+            env_id: head_to_head(env_id, test_model=False) for env_id in head_to_head_tasks(tasks)
+        },
         "transfer": transfer(),
         "profiles": {m: profiles[m].tolist() for m in complete},
         "profile_cis": {m: profile_cis[m].tolist() for m in complete},
@@ -947,8 +959,9 @@ def _head_to_head_lines(data: dict) -> list[str]:
     if not rows:
         return []
     lines = [
-        "Hard level, head to head: the best trained method against the best model-based design (zero control "
-        "excluded), by mean episode cost on the test split; the difference is the design's cost minus the "
+        "Hard level, head to head (the v1 suite's hard tasks, then suite v2's with episodes of their own): the best "
+        "trained method against the best design (zero control among them), by mean episode cost on the test split; "
+        "the difference is the design's cost minus the "
         "learned one's (positive: learning wins), with a 95% two-level bootstrap interval (training seeds and "
         "paired episodes resampled). Designs of any knowledge, then, where the best differs, only those that "
         "know the training split's scenario model, as the agents do (`test_model` in baselines/registry.py).",
@@ -961,9 +974,9 @@ def _head_to_head_lines(data: dict) -> list[str]:
         low, high = h["interval"]
         verdict = "yes" if low > 0 else "no (design better)" if high < 0 else "not resolved"
         lines.append(
-            f"| `{env_id}` | {knowing} | {h['learned']} ({h['seeds']} seeds) | {h['learned_cost']:.1f} | "
+            f"| `{env_id}` | {knowing} | {h['learned']} ({h['seeds']} seeds) | {h['learned_cost']:.3g} | "
             f"{h['design']} | "
-            f"{h['design_cost']:.1f} | {h['difference']:+.1f} [{low:+.1f}, {high:+.1f}] | {verdict} |"
+            f"{h['design_cost']:.3g} | {h['difference']:+.3g} [{low:+.3g}, {high:+.3g}] | {verdict} |"
         )
     return [*lines, ""]
 

@@ -5,7 +5,7 @@
 # asks what the speed costs in cost at the suite's budget (1M env steps). The recipe's settings
 # are pinned (train.hp), so the [64, 64] point stays the recipe's point after a recipe change:
 #   python sweep.py sweeps/sbx_crossq_hard_width.yaml
-# Its summary goes under results/tuning/sbx_crossq_hard_width/ once it is run.
+# Its summary is in results/tuning/sbx_crossq_hard_width/ (docs/training.md says what it found).
 name: sbx_crossq_hard_width
 out: runs/sweeps/sbx_crossq_hard_width
 grid:

@@ -117,6 +117,39 @@ def test_head_to_head_interval_separates_a_clear_winner_and_not_a_tie(tmp_path, 
     assert tie["learned"] == "twin" and tie["interval"][0] < 0 < tie["interval"][1]
 
 
+def test_head_to_head_counts_doing_nothing_as_a_design(tmp_path, monkeypatch):
+    """Where zero control is the best policy (VIV v2), a learned agent that beats only the feedback
+    designs has not beaten the best design."""
+    seeds = protocol.test_seeds()
+    rows = {"zero": np.full(len(seeds), 1.0), "lqg": np.full(len(seeds), 3.0)}
+    for s in range(3):
+        rows[f"agent_s{s}"] = np.full(len(seeds), 2.0)
+    (tmp_path / "T-v1").mkdir()
+    with open(tmp_path / "T-v1" / "episodes.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["policy", "seed", "score"])
+        for name, costs in rows.items():
+            writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
+    monkeypatch.setattr(suite, "OUT", tmp_path)
+    result = suite.head_to_head("T-v1")
+    assert result["design"] == "zero" and result["difference"] == pytest.approx(-1.0)
+
+
+def test_the_head_to_head_covers_every_hard_task_with_its_own_episodes(data):
+    """The v1 hard tasks and suite v2's hard tasks that have episodes of their own; a v2 task that
+    is its v1 twin (actuator, sensor faults) is not scored twice."""
+    tasks = list(data["head_to_head"])
+    assert tasks[: len(suite.hard_tasks())] == suite.hard_tasks()
+    v2_own = [t for t in suite.v2_hard_tasks() if suite.episodes_task(t) == t]
+    assert {"RiserVIVHard-v2", "RiserHeaveHard-v2", "RiserOffshoreHard-v2"} <= set(v2_own) <= set(tasks)
+    assert "RiserActuatorHard-v2" not in tasks and "RiserSensorFaultsHard-v2" not in tasks
+    for env_id in tasks:
+        costs = suite.read_costs(env_id)
+        h = data["head_to_head"][env_id]
+        best = min((n for n in costs if n in suite.BASELINE_NAMES), key=lambda n: np.mean(list(costs[n].values())))
+        assert h["design"] == best  # zero control included
+
+
 def test_transfer_pairs_each_method_across_the_splits_on_the_same_seeds(tmp_path, monkeypatch):
     seeds = protocol.test_seeds()
     costs = {
