@@ -22,7 +22,8 @@ LQR and fault filter (ten of each); on the v2 heave levels the schedule is measu
 LQG in ``results/studies/mechanism`` (docs/suite.md), which says what leaving it out costs.
 
 With every scenario off it is LQG; each part alone is tested against its own design
-(tests/baselines/test_offshore.py).
+(tests/baselines/test_offshore.py). ``lqg_offshore_train`` is the same design on the training
+split's actuator, what a learned agent knows (:class:`LQGOffshoreTrainController`).
 """
 
 from __future__ import annotations
@@ -131,3 +132,19 @@ class LQGOffshoreController(LQGActuatorController, LQGFaultsController):
             f"LQGOffshoreController({self.viv}, about_mean_shape={self.about_mean_shape}, {self.actuator}, "
             f"{self.sensor_faults}, {self.design})"
         )
+
+
+class LQGOffshoreTrainController(LQGOffshoreController):
+    """:class:`LQGOffshoreController` designed on the training split's actuator (its lag and delay;
+    :func:`~baselines.aware.training_model`), scored on whatever split the env runs: the composed
+    design under the same transfer as a learned agent, as ``lqg_actuator_train`` is the actuator
+    design's. The rest it reads is the training split's already (the current) or the same on both
+    splits (what the filter takes of the fault model: the drifts and whether outliers occur)."""
+
+    @classmethod
+    def from_env(cls, env, **kwargs):
+        kwargs.setdefault("actuator", training_model(env, "actuator"))
+        return super().from_env(env, **kwargs)
+
+    def __repr__(self) -> str:
+        return "LQGOffshoreTrainController" + super().__repr__().removeprefix("LQGOffshoreController")

@@ -108,6 +108,12 @@ BASELINES: dict[str, Baseline] = {
             test_model=True,
         ),
         Baseline(
+            "lqg_offshore_train",
+            "baselines.offshore:LQGOffshoreTrainController",
+            "lqg_offshore on the training split's actuator",
+            scenario="offshore",
+        ),
+        Baseline(
             "adaptive_kf", "baselines.estimated_rates:AdaptiveKFController", "adaptive law on Kalman-filter rates"
         ),
         Baseline("sgn_kf", "baselines.estimated_rates:SgnKFController", "sgn law on Kalman-filter rates"),

@@ -10,7 +10,7 @@ import pytest
 import riser_gym  # noqa: F401  (registers the ids)
 from baselines.aware import LQGActuatorController, LQGFaultsController
 from baselines.lqg import LQGController, lqr_on_env_cost
-from baselines.offshore import LQGOffshoreController
+from baselines.offshore import LQGOffshoreController, LQGOffshoreTrainController
 from baselines.registry import baseline_class
 from baselines.vibration import LQGVibrationController, lqr_on_output_cost, vibration_output
 from riser_gym.envs.actuator import ActuatorModel
@@ -102,3 +102,19 @@ def test_the_composed_design_runs_on_the_offshore_family(level):
         total -= reward
         assert not terminated
     assert np.isfinite(total) and truncated
+
+
+def test_the_training_split_composed_design_knows_the_training_actuator_only():
+    """``lqg_offshore_train`` on offshore hard's test split is ``lqg_offshore`` designed on the
+    training split's actuator (lag 2 s, delay 1 s against the test's 1 s and 2 s); its current and
+    fault model are ``lqg_offshore``'s."""
+    from baselines.aware import training_model
+
+    test = gym.make("RiserOffshoreHard-v2", n_elements=SMALL, split="test")
+    train = gym.make("RiserOffshoreHard-v2", n_elements=SMALL)
+    composed, trained = LQGOffshoreController.from_env(test), LQGOffshoreTrainController.from_env(test)
+    assert baseline_class("lqg_offshore_train") is LQGOffshoreTrainController
+    assert trained.actuator == LQGOffshoreController.from_env(train).actuator
+    assert trained.actuator != composed.actuator
+    assert training_model(test, "actuator") != test.unwrapped.config.actuator
+    assert (trained.viv, trained.sensor_faults) == (composed.viv, composed.sensor_faults)
