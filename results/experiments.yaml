@@ -449,7 +449,7 @@ suite:
   suite_ppo_lstm_scratch_2m:
     label: recurrent PPO from scratch as suite_ppo_lstm_scratch, 2M env steps
     method: recurrent PPO from scratch
-    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    envs: {RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 200000}
     curves: validation
