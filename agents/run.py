@@ -76,7 +76,8 @@ class RunConfig:
         evaluate_start: the untrained policy is evaluated at step 0 and is a candidate of model
             selection (a zero-initialised residual's is its base law: nothing that scores worse
             on the validation episodes is selected).
-        timesteps: the budget in env steps (exact).
+        timesteps: the budget in steps of the agent's env (exact); with ``action_repeat`` > 1
+            each holds that many control periods of the task (:attr:`env_steps`).
         seed: the training seed, in [0, 10000).
         n_envs: envs in the training batch.
         out: the run directory.
@@ -126,6 +127,12 @@ class RunConfig:
     @property
     def run_dir(self) -> Path:
         return Path(self.out or default_out(self.algo, self.env, self.residual, self.seed))
+
+    @property
+    def env_steps(self) -> int:
+        """The budget in the task's control periods (0.1 s env steps): ``timesteps`` counts the
+        agent's decisions, each held for ``action_repeat`` periods. Budgets are compared in these."""
+        return self.timesteps * self.action_repeat
 
     @property
     def gamma(self) -> float:

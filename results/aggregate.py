@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.reporting import format_percent, format_stat, interval, iqm_interval
+from agents.run import RunConfig
 from results.manifest import MODELS, RESULTS, ROOT, Manifest, load
 from riser_gym.protocol import VALIDATION_SEED
 
@@ -55,10 +56,8 @@ HEADLINE_ROWS = 12  # the issue's bound: the README's table is the result at a g
 def _budget(model_dir: Path) -> str:
     """The training budget a model's own record states: env steps (agent steps times the action
     repeat) for an SB3 run, updates for APG."""
-    config = model_dir / "config.json"
-    if config.exists():
-        c = json.loads(config.read_text())
-        return f"{_count(c['timesteps'] * c.get('action_repeat', 1))} env steps"
+    if (model_dir / "config.json").exists():
+        return f"{_count(RunConfig.load(model_dir).env_steps)} env steps"
     c = json.loads((model_dir / "apg.json").read_text())
     return f"{c['iterations']} updates of {c['window'] / 10:g} s windows"
 

@@ -829,7 +829,7 @@ def budget_ladders() -> dict[str, dict[str, dict]]:
             config = RunConfig.load(dirs[0])
             fresh = {"method": family.method, **{k: {} for k in ("costs", "seeds", "untrained", "current")}}
             entry = gathered.setdefault(env_id, {}).setdefault(_BUDGET_SUFFIX.sub("", family.id), fresh)
-            budget = config.timesteps * config.action_repeat  # a run counts decisions
+            budget = config.env_steps
             selected = [selected_validation(d) for d in dirs]
             entry["costs"][budget] = float(np.mean([cost for cost, _ in selected]))
             entry["seeds"][budget] = len(dirs)
@@ -1098,7 +1098,7 @@ def _curve(d: Path, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | Non
         steps = np.arange(1, len(episodes) + 1) * per_episode * config["window"] * config["batch"]
         return steps, episodes, None
     record = json.loads((d / "evaluations.json").read_text())
-    scale = RunConfig.load(d).action_repeat  # a run counts decisions; a decision holds this many steps
+    scale = RunConfig.load(d).action_repeat  # a run counts decisions; a decision holds this many env steps
     hours = np.array([r[WALL_CLOCK] for r in record]) / 3600 if all(WALL_CLOCK in r for r in record) else None
     return np.array([r["timesteps"] for r in record]) * scale, np.array([r["score"] for r in record]), hours
 

@@ -56,6 +56,13 @@ def test_check_names_the_parameter_and_its_range(changes, message):
         config.check()
 
 
+def test_the_budget_in_env_steps_counts_each_decisions_control_periods():
+    """``env_steps`` is the budget in the task's 0.1 s periods: a run of 100000 decisions held for
+    10 periods each is 1M env steps; without a repeat the two counts agree."""
+    assert RunConfig(timesteps=100_000, action_repeat=10).env_steps == 1_000_000
+    assert RunConfig(timesteps=30_000).env_steps == 30_000
+
+
 def test_from_settings_takes_the_recipe_for_what_is_not_given():
     quick = RunConfig.from_settings({"algo": "sac", "env": "RiserVessel3DRandom-v1"})
     recipe = load_recipe("sac", "RiserVessel3DRandom-v1", True)

@@ -273,7 +273,7 @@ def test_the_budgets_table_gathers_each_family_across_its_budgets(data):
         for env_id in family.envs:
             dirs = family.model_dirs(env_id)
             config = RunConfig.load(dirs[0])
-            budget = config.timesteps * config.action_repeat
+            budget = config.timesteps * config.action_repeat  # independent of RunConfig.env_steps
             step = next(s for s in ladders[env_id][chain]["budgets"] if s["env_steps"] == budget)
             records = [json.loads((d / "evaluations.json").read_text()) for d in dirs]
             expected = np.mean([min(r["score"] for r in record) for record in records])
