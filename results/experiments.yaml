@@ -439,6 +439,13 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 1600000, options: --privileged-critic}
     curves: validation
+  suite_ppo_scratch_privileged_32m:
+    label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 32M env steps
+    method: PPO from scratch, privileged critic
+    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, timesteps: 3200000, options: --privileged-critic}
+    curves: validation
   suite_ppo_lstm_scratch:
     label: recurrent PPO (sb3-contrib's RecurrentPPO, an LSTM of 64 before actor and critic) from scratch as suite_ppo_scratch, 1M env steps
     method: recurrent PPO from scratch
