@@ -538,9 +538,16 @@ suite:
   suite_sbx_tqc_scratch_2m:
     label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 2M env steps
     method: SBX TQC from scratch
-    envs: {RiserHeaveHard-v2: [0, 1, 2]}
+    envs: {RiserHeaveHard-v2: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 200000}
+    curves: validation
+  suite_sbx_tqc_scratch_4m:
+    label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 4M env steps
+    method: SBX TQC from scratch
+    envs: {RiserHeaveHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 400000}
     curves: validation
   suite_sac_scratch_nosde:
     label: SAC from scratch as suite_sac_scratch with Gaussian exploration instead of gSDE (use_sde False), 1M env steps
