@@ -89,6 +89,16 @@ def test_every_suite_model_in_the_manifest_is_scored(data):
             assert name in table, (env_id, name)
 
 
+def _write_episodes(task_dir, seeds, rows) -> None:
+    """A task's ``episodes.csv`` of ``rows`` (``{policy: cost per seed}``), as results.suite writes it."""
+    task_dir.mkdir(exist_ok=True)
+    with open(task_dir / "episodes.csv", "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["policy", "seed", "score"])
+        for name, costs in rows.items():
+            writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
+
+
 def test_head_to_head_interval_separates_a_clear_winner_and_not_a_tie(tmp_path, monkeypatch):
     rng = np.random.default_rng(1)
     seeds = protocol.test_seeds()
@@ -97,22 +107,13 @@ def test_head_to_head_interval_separates_a_clear_winner_and_not_a_tie(tmp_path, 
     for s in range(3):
         rows[f"agent_s{s}"] = base - 10.0 + rng.normal(0.0, 0.5, len(seeds))  # clearly better
         rows[f"twin_s{s}"] = base + rng.normal(0.0, 3.0, len(seeds))  # no better than LQG
-    (tmp_path / "T-v1").mkdir()
-    with open(tmp_path / "T-v1" / "episodes.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["policy", "seed", "score"])
-        for name, costs in rows.items():
-            writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
+    _write_episodes(tmp_path / "T-v1", seeds, rows)
     monkeypatch.setattr(suite, "OUT", tmp_path)
     result = suite.head_to_head("T-v1")
     assert (result["learned"], result["design"]) == ("agent", "lqg")
     assert result["interval"][0] > 5.0 and result["difference"] == pytest.approx(10.0, abs=1.0)
     del rows["agent_s0"], rows["agent_s1"], rows["agent_s2"]
-    with open(tmp_path / "T-v1" / "episodes.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["policy", "seed", "score"])
-        for name, costs in rows.items():
-            writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
+    _write_episodes(tmp_path / "T-v1", seeds, rows)
     tie = suite.head_to_head("T-v1")
     assert tie["learned"] == "twin" and tie["interval"][0] < 0 < tie["interval"][1]
 
@@ -124,12 +125,7 @@ def test_head_to_head_counts_doing_nothing_as_a_design(tmp_path, monkeypatch):
     rows = {"zero": np.full(len(seeds), 1.0), "lqg": np.full(len(seeds), 3.0)}
     for s in range(3):
         rows[f"agent_s{s}"] = np.full(len(seeds), 2.0)
-    (tmp_path / "T-v1").mkdir()
-    with open(tmp_path / "T-v1" / "episodes.csv", "w", newline="") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(["policy", "seed", "score"])
-        for name, costs in rows.items():
-            writer.writerows([name, seed, cost] for seed, cost in zip(seeds, costs, strict=True))
+    _write_episodes(tmp_path / "T-v1", seeds, rows)
     monkeypatch.setattr(suite, "OUT", tmp_path)
     result = suite.head_to_head("T-v1")
     assert result["design"] == "zero" and result["difference"] == pytest.approx(-1.0)
