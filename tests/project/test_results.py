@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import riser_gym  # noqa: F401  (registers the ids)
+from agents.run import RunConfig
 from baselines.registry import TASK_BASELINES
 from results import aggregate, learning_curves, reproduce
 from results.manifest import MODELS, RESULTS, ROOT, Experiment, Manifest, load
@@ -171,7 +172,7 @@ def test_aggregate_pairs_each_row_with_the_reference_on_the_same_episodes(tmp_pa
     (task / "episodes.csv").write_text("\n".join(rows) + "\n")
     for seed in (0, 1):
         (tmp_path / f"T-v1_agent_s{seed}").mkdir()
-        config = {"timesteps": 200000, "action_repeat": 10}
+        config = RunConfig(residual=False, timesteps=200_000, action_repeat=10, seed=seed).to_dict()
         (tmp_path / f"T-v1_agent_s{seed}" / "config.json").write_text(json.dumps(config))
     agent = Experiment("agent", "an agent", "PPO", {"T-v1": (0, 1)}, {"T-v1": "current"}, {"T-v1": "x"})
     manifest = Manifest({"t": "T-v1"}, 2, 20000, "adaptive", (), {"pd": True, "adaptive": True}, {"agent": agent})
