@@ -406,6 +406,7 @@ def build(tasks=None) -> dict:
         per_task[env_id] = entry
     suite_ids = [env_id for *_, env_id in tasks]
     hard_ids = hard_tasks(tasks)
+    duel_ids = head_to_head_tasks(tasks)
     complete = [m for m in methods if set(suite_ids) <= set(normalized.get(m, {}))]
 
     def matrix(name, ids):
@@ -456,10 +457,8 @@ def build(tasks=None) -> dict:
         "v2_hard": cost_table(v2_hard_tasks()),
         "offshore": offshore_family(),
         "ladders": budget_ladders(),
-        "head_to_head": {env_id: head_to_head(env_id) for env_id in head_to_head_tasks(tasks)},
-        "head_to_head_training_knowledge": {
-            env_id: head_to_head(env_id, test_model=False) for env_id in head_to_head_tasks(tasks)
-        },
+        "head_to_head": {env_id: head_to_head(env_id) for env_id in duel_ids},
+        "head_to_head_training_knowledge": {env_id: head_to_head(env_id, test_model=False) for env_id in duel_ids},
         "transfer": transfer(),
         "profiles": {m: profiles[m].tolist() for m in complete},
         "profile_cis": {m: profile_cis[m].tolist() for m in complete},
