@@ -507,7 +507,7 @@ suite:
   suite_sbx_crossq_scratch_4m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 4M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2], RiserVIVHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 400000}
     curves: validation
@@ -545,7 +545,7 @@ suite:
   suite_sbx_tqc_scratch_4m:
     label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 4M env steps
     method: SBX TQC from scratch
-    envs: {RiserHeaveHard-v2: [0, 1, 2]}
+    envs: {RiserHeaveHard-v2: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 400000}
     curves: validation
