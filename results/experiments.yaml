@@ -428,7 +428,7 @@ suite:
   suite_ppo_scratch_privileged_8m:
     label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 8M env steps
     method: PPO from scratch, privileged critic
-    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    envs: {RiserOffshoreHard-v2: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 800000, options: --privileged-critic}
     curves: validation
