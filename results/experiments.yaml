@@ -463,7 +463,7 @@ suite:
   suite_ppo_lstm_scratch_4m:
     label: recurrent PPO from scratch as suite_ppo_lstm_scratch, 4M env steps
     method: recurrent PPO from scratch
-    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    envs: {RiserOffshoreHard-v2: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 400000}
     curves: validation
