@@ -514,7 +514,7 @@ suite:
   suite_sbx_crossq_scratch_8m:
     label: SBX CrossQ (JAX) from scratch as suite_sbx_crossq_scratch, 8M env steps
     method: SBX CrossQ from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2]}
+    envs: {RiserActuatorHard-v1: [0, 1, 2], RiserHeaveHard-v2: [0, 1, 2], RiserVIVHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_crossq, timesteps: 800000}
     curves: validation
