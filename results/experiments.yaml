@@ -552,7 +552,7 @@ suite:
   suite_sbx_tqc_scratch_8m:
     label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 8M env steps
     method: SBX TQC from scratch
-    envs: {RiserActuatorHard-v1: [0, 1, 2]}
+    envs: {RiserHeaveHard-v2: [0, 1, 2], RiserActuatorHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 800000}
     curves: validation
