@@ -467,6 +467,13 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 400000}
     curves: validation
+  suite_ppo_lstm_scratch_8m:
+    label: recurrent PPO from scratch as suite_ppo_lstm_scratch, 8M env steps
+    method: recurrent PPO from scratch
+    envs: {RiserSensorFaultsHard-v1: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 800000}
+    curves: validation
   suite_sac_scratch:
     label: SAC from scratch (the random task's recipe, 1 s decisions, force bounded to 15 % of the limits), 1M env steps
     method: SAC from scratch
