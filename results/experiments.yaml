@@ -563,6 +563,13 @@ suite:
     status: ablation
     train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 800000}
     curves: validation
+  suite_sbx_tqc_scratch_16m:
+    label: SBX TQC (JAX) from scratch as suite_sbx_tqc_scratch, 16M env steps
+    method: SBX TQC from scratch
+    envs: {RiserHeaveHard-v2: [0, 1, 2]}
+    status: ablation
+    train: {trainer: suite_scratch_sac, algo: sbx_tqc, timesteps: 1600000}
+    curves: validation
   suite_sac_scratch_nosde:
     label: SAC from scratch as suite_sac_scratch with Gaussian exploration instead of gSDE (use_sde False), 1M env steps
     method: SAC from scratch
