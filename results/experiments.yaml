@@ -442,7 +442,7 @@ suite:
   suite_ppo_scratch_privileged_32m:
     label: PPO from scratch with a privileged critic as suite_ppo_scratch_privileged, 32M env steps
     method: PPO from scratch, privileged critic
-    envs: {RiserOffshoreHard-v2: [0, 1, 2]}
+    envs: {RiserOffshoreHard-v2: [0, 1, 2], RiserSensorFaultsHard-v1: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, timesteps: 3200000, options: --privileged-critic}
     curves: validation
