@@ -470,7 +470,7 @@ suite:
   suite_ppo_lstm_scratch_8m:
     label: recurrent PPO from scratch as suite_ppo_lstm_scratch, 8M env steps
     method: recurrent PPO from scratch
-    envs: {RiserSensorFaultsHard-v1: [0, 1, 2]}
+    envs: {RiserSensorFaultsHard-v1: [0, 1, 2], RiserOffshoreHard-v2: [0, 1, 2]}
     status: ablation
     train: {trainer: suite_scratch_ppo, algo: ppo_lstm, timesteps: 800000}
     curves: validation
